@@ -1,0 +1,29 @@
+//! The `aeolus` command line: one module per subcommand.
+
+mod ocean;
+
+use clap::{Parser, Subcommand};
+
+/// Aeolus: a simulator for teaching unmanned surface vessels to navigate safely.
+///
+/// All quantities are SI (m, s, m/s, kg) unless an option's name says otherwise (`_deg`).
+/// The world frame is x east, y north, z up.
+#[derive(Debug, Parser)]
+#[command(name = "aeolus", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Synthesise the spectral ocean: print its statistics as JSON, or draw it.
+    Ocean(ocean::OceanArgs),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Ocean(args) => ocean::run(args),
+    }
+}
