@@ -7,13 +7,18 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn ocean_update(c: &mut Criterion) {
     let mut group = c.benchmark_group("ocean_update");
-    for (name, velocity) in [("geometry", false), ("geometry+velocity", true)] {
+    for (name, velocity, parallel) in [
+        ("geometry", false, false),
+        ("geometry+velocity", true, false),
+        ("geometry+velocity, cascades in parallel", true, true),
+    ] {
         let params = OceanParams {
             particle_velocity: velocity,
             ..OceanParams::default()
         };
         let spectrum = OceanSpectrum::new(&params).expect("default parameters are valid");
         let mut engine = CpuSynthesis::new(&spectrum);
+        engine.parallel = parallel;
         let mut field = CpuSynthesis::new_field(&spectrum);
         let mut t = 0.0;
         group.bench_function(format!("3x256 {name}"), |b| {
@@ -29,34 +34,41 @@ fn ocean_update(c: &mut Criterion) {
 fn ocean_query(c: &mut Criterion) {
     let mut ocean = Ocean::new(&OceanParams::default()).expect("default parameters are valid");
     ocean.update(3.0);
-    // A fixed pseudo-random cloud of points over 1 km².
-    let points: Vec<[f64; 2]> = (0..1024u64)
-        .map(|i| {
-            let a = (i.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11) as f64 / (1u64 << 53) as f64;
-            let b = (i.wrapping_mul(0xC2B2_AE3D_27D4_EB4F) >> 11) as f64 / (1u64 << 53) as f64;
-            [1000.0 * a - 500.0, 1000.0 * b - 500.0]
-        })
-        .collect();
+    // Fixed pseudo-random clouds: one over a hull-sized 10 m × 4 m box (how physics queries:
+    // a vessel's triangles, cache-warm) and one scattered over 1 km² (cache-cold).
+    let cloud = |w: f64, h: f64| -> Vec<[f64; 2]> {
+        (0..1024u64)
+            .map(|i| {
+                let a = (i as f64 * 0.618_033_988_75).fract();
+                let b = (i as f64 * 0.754_877_666_2).fract();
+                [w * a - 0.5 * w + 37.0, h * b - 0.5 * h - 11.0]
+            })
+            .collect()
+    };
+    let hull = cloud(10.0, 4.0);
+    let scattered = cloud(1000.0, 1000.0);
     let mut group = c.benchmark_group("ocean_query");
-    group.throughput(criterion::Throughput::Elements(points.len() as u64));
-    group.bench_function("elevation", |b| {
-        b.iter(|| {
-            let mut sum = 0.0;
-            for p in &points {
-                sum += ocean.elevation(p[0], p[1]);
-            }
-            black_box(sum)
-        })
-    });
-    group.bench_function("sample", |b| {
-        b.iter(|| {
-            let mut sum = 0.0;
-            for p in &points {
-                sum += ocean.sample(p[0], p[1]).normal[2];
-            }
-            black_box(sum)
-        })
-    });
+    group.throughput(criterion::Throughput::Elements(hull.len() as u64));
+    for (name, points) in [("hull", &hull), ("scattered", &scattered)] {
+        group.bench_function(format!("elevation/{name}"), |b| {
+            b.iter(|| {
+                let mut sum = 0.0;
+                for p in points {
+                    sum += ocean.elevation(p[0], p[1]);
+                }
+                black_box(sum)
+            })
+        });
+        group.bench_function(format!("sample/{name}"), |b| {
+            b.iter(|| {
+                let mut sum = 0.0;
+                for p in points {
+                    sum += ocean.sample(p[0], p[1]).normal[2];
+                }
+                black_box(sum)
+            })
+        });
+    }
     group.finish();
 }
 

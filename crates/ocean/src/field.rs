@@ -44,6 +44,9 @@ pub struct CascadeField {
     pub patch_size: f64,
     /// Grid size N.
     pub n: usize,
+    /// N/L, grid cells per metre (cached: a division per query would cost more than the
+    /// interpolation).
+    pub(crate) cells_per_metre: f64,
     /// The packed field buffers, indexed by [`FieldPair`]; velocity buffers are empty when the
     /// ocean does not synthesise velocity.
     pub pairs: [Vec<Complex32>; 6],
@@ -61,6 +64,7 @@ impl CascadeField {
         Self {
             patch_size,
             n,
+            cells_per_metre: n as f64 / patch_size,
             pairs: [
                 buffer(true),
                 buffer(true),

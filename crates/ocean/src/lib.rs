@@ -59,5 +59,7 @@ pub use ocean_spectrum::{CascadeSpectrum, OceanSpectrum, WaveMode};
 pub use params::{OceanParams, SpectrumKind};
 pub use spectrum::Spectrum;
 pub use spreading::Spreading;
-pub use surface::{FlatWater, MAX_INVERSION_ITERATIONS, SurfaceSample, WaterSurface};
+pub use surface::{
+    FlatWater, INVERSION_TOLERANCE, MAX_INVERSION_ITERATIONS, SurfaceSample, WaterSurface,
+};
 pub use synthesis::{CpuSynthesis, sin_cos_f32};

@@ -80,26 +80,25 @@ struct Stencil {
 }
 
 impl Stencil {
-    #[inline]
+    #[inline(always)]
     fn new(cascade: &CascadeField, x: f64, y: f64) -> Self {
         let n = cascade.n;
         let mask = n - 1;
-        let scale = n as f64 / cascade.patch_size;
-        let (u, v) = (x * scale, y * scale);
-        let (fu, fv) = (u.floor(), v.floor());
+        let (u, v) = (x * cascade.cells_per_metre, y * cascade.cells_per_metre);
+        let (fu, fv) = (floor_i64(u), floor_i64(v));
         // Two's-complement wrap of a negative index is correct under a power-of-two mask.
-        let ix = (fu as i64 as usize) & mask;
-        let iy = (fv as i64 as usize) & mask;
+        let ix = (fu as usize) & mask;
+        let iy = (fv as usize) & mask;
         let ix1 = (ix + 1) & mask;
         let iy1 = (iy + 1) & mask;
         Self {
             corners: [ix * n + iy, ix1 * n + iy, ix * n + iy1, ix1 * n + iy1],
-            tx: (u - fu) as f32,
-            ty: (v - fv) as f32,
+            tx: (u - fu as f64) as f32,
+            ty: (v - fv as f64) as f32,
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn sample(&self, buffer: &[Complex32]) -> Complex32 {
         let [a, b, c, d] = self.corners.map(|i| buffer[i]);
         let bottom = a + (b - a) * self.tx;
@@ -108,11 +107,46 @@ impl Stencil {
     }
 }
 
-/// Fixed-point iterations that invert the horizontal displacement.
+/// ⌊x⌋ by truncation and a correction: `f64::floor` is a libm call on baseline x86-64
+/// (no SSE4.1), which would dominate a query.
+#[inline]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    t - i64::from((t as f64) > x)
+}
+
+/// Most Newton steps the displacement inversion takes.
 ///
-/// x0 ← p − D(x0) contracts with factor |λ·∇D| < 1 wherever the surface does not fold; the
-/// loop stops once a step moves x0 by less than 0.1 mm, or after this many steps.
+/// Newton's method on x0 + λ·D(x0) = p, with the spectral Jacobian I + λ·∇D, converges
+/// quadratically wherever the surface does not fold (J > 0): two or three steps reach
+/// [`INVERSION_TOLERANCE`] on any sea that does not break.
 pub const MAX_INVERSION_ITERATIONS: usize = 8;
+
+/// Step below which the displacement inversion stops, m. The elevation error it leaves is
+/// second order in this step (the last step is applied to the height to first order).
+pub const INVERSION_TOLERANCE: f64 = 1e-4;
+
+/// The surface geometry summed over cascades at one undisplaced point x0.
+#[derive(Clone, Copy, Debug, Default)]
+struct Local {
+    /// λ·D_x, λ·D_y, m.
+    d: [f64; 2],
+    /// ∂(λD_x)/∂x, ∂(λD_y)/∂y, ∂(λD_x)/∂y.
+    dxx: f64,
+    dyy: f64,
+    dxy: f64,
+    /// h, m, and ∂h/∂x, ∂h/∂y.
+    h: f64,
+    hx: f64,
+    hy: f64,
+}
+
+impl Local {
+    /// Jacobian of x0 ↦ x0 + λ·D(x0): the vertical component of the normal.
+    fn jacobian(&self) -> f64 {
+        (1.0 + self.dxx) * (1.0 + self.dyy) - self.dxy * self.dxy
+    }
+}
 
 impl OceanField {
     /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
@@ -126,52 +160,71 @@ impl OceanField {
         d
     }
 
+    /// Displacement, its derivatives, height and slopes at x0 — one stencil per cascade.
+    #[inline]
+    fn local_at(&self, x0: f64, y0: f64) -> Local {
+        let mut l = Local::default();
+        for c in &self.cascades {
+            let st = Stencil::new(c, x0, y0);
+            let d = st.sample(c.pair(FieldPair::Displacement));
+            let stretch = st.sample(c.pair(FieldPair::Stretch));
+            let hs = st.sample(c.pair(FieldPair::HeightShear));
+            let slope = st.sample(c.pair(FieldPair::Slope));
+            l.d[0] += d.re as f64;
+            l.d[1] += d.im as f64;
+            l.dxx += stretch.re as f64;
+            l.dyy += stretch.im as f64;
+            l.dxy += hs.im as f64;
+            l.h += hs.re as f64;
+            l.hx += slope.re as f64;
+            l.hy += slope.im as f64;
+        }
+        l
+    }
+
+    /// Newton inversion of the displacement: the undisplaced point x0 whose displaced
+    /// position x0 + λ·D(x0) is the world point p, the geometry at the last point evaluated,
+    /// and the last step taken from it.
+    fn invert(&self, x: f64, y: f64) -> ([f64; 2], Local, [f64; 2]) {
+        let mut x0 = [x, y];
+        let mut local = self.local_at(x, y);
+        let mut step = [0.0; 2];
+        for i in 0..MAX_INVERSION_ITERATIONS {
+            // Residual r = x0 + D − p; solve (I + ∇D)·Δ = −r.
+            let r = [x0[0] + local.d[0] - x, x0[1] + local.d[1] - y];
+            let (a, b, c) = (1.0 + local.dxx, local.dxy, 1.0 + local.dyy);
+            let det = a * c - b * b;
+            step = if det > 0.05 {
+                [-(c * r[0] - b * r[1]) / det, -(a * r[1] - b * r[0]) / det]
+            } else {
+                // Folded or nearly folded surface: fall back to the fixed-point step.
+                [-r[0], -r[1]]
+            };
+            let converged =
+                step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE;
+            if converged || i + 1 == MAX_INVERSION_ITERATIONS {
+                break;
+            }
+            x0 = [x0[0] + step[0], x0[1] + step[1]];
+            local = self.local_at(x0[0], x0[1]);
+        }
+        ([x0[0] + step[0], x0[1] + step[1]], local, step)
+    }
+
     /// The undisplaced point x0 whose displaced position x0 + λ·D(x0) is the world point
     /// (x, y).
     pub fn lagrangian_origin(&self, x: f64, y: f64) -> [f64; 2] {
-        let mut x0 = [x, y];
-        for _ in 0..MAX_INVERSION_ITERATIONS {
-            let d = self.displacement_at(x0[0], x0[1]);
-            let next = [x - d[0], y - d[1]];
-            let step = (next[0] - x0[0]).powi(2) + (next[1] - x0[1]).powi(2);
-            x0 = next;
-            if step < 1e-8 {
-                break;
-            }
-        }
-        x0
-    }
-
-    fn height_at(&self, x0: f64, y0: f64) -> f64 {
-        self.cascades
-            .iter()
-            .map(|c| {
-                Stencil::new(c, x0, y0)
-                    .sample(c.pair(FieldPair::HeightShear))
-                    .re as f64
-            })
-            .sum()
+        self.invert(x, y).0
     }
 }
 
 impl WaterSurface for OceanField {
     fn sample(&self, x: f64, y: f64) -> SurfaceSample {
-        let [x0, y0] = self.lagrangian_origin(x, y);
-        let (mut h, mut shear, mut hx, mut hy, mut dxx, mut dyy) =
-            (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let (x0, l, step) = self.invert(x, y);
         let mut velocity = [0.0f64; 3];
-        for c in &self.cascades {
-            let st = Stencil::new(c, x0, y0);
-            let hs = st.sample(c.pair(FieldPair::HeightShear));
-            let slope = st.sample(c.pair(FieldPair::Slope));
-            let stretch = st.sample(c.pair(FieldPair::Stretch));
-            h += hs.re as f64;
-            shear += hs.im as f64;
-            hx += slope.re as f64;
-            hy += slope.im as f64;
-            dxx += stretch.re as f64;
-            dyy += stretch.im as f64;
-            if self.has_velocity {
+        if self.has_velocity {
+            for c in &self.cascades {
+                let st = Stencil::new(c, x0[0], x0[1]);
                 let vxy = st.sample(c.pair(FieldPair::VelocityXy));
                 let vz = st.sample(c.pair(FieldPair::VelocityZ));
                 velocity[0] += vxy.re as f64;
@@ -182,10 +235,10 @@ impl WaterSurface for OceanField {
         // The surface is P(x0) = (x0 + λD(x0), h(x0)); its normal is ∂P/∂x0 × ∂P/∂y0 with
         // tangents (1 + D_xx, D_xy, h_x) and (D_xy, 1 + D_yy, h_y). The vertical component
         // of that product is the Jacobian.
-        let jacobian = (1.0 + dxx) * (1.0 + dyy) - shear * shear;
+        let jacobian = l.jacobian();
         let normal = [
-            shear * hy - hx * (1.0 + dyy),
-            shear * hx - hy * (1.0 + dxx),
+            l.dxy * l.hy - l.hx * (1.0 + l.dyy),
+            l.dxy * l.hx - l.hy * (1.0 + l.dxx),
             jacobian,
         ];
         let len = (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
@@ -197,7 +250,7 @@ impl WaterSurface for OceanField {
             [0.0, 0.0, 1.0]
         };
         SurfaceSample {
-            elevation: h,
+            elevation: l.h + l.hx * step[0] + l.hy * step[1],
             normal,
             velocity,
             jacobian,
@@ -205,7 +258,7 @@ impl WaterSurface for OceanField {
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
-        let [x0, y0] = self.lagrangian_origin(x, y);
-        self.height_at(x0, y0)
+        let (_, l, step) = self.invert(x, y);
+        l.h + l.hx * step[0] + l.hy * step[1]
     }
 }
