@@ -1,5 +1,6 @@
 //! The `aeolus` command line: one module per subcommand.
 
+mod hull;
 mod ocean;
 
 use clap::{Parser, Subcommand};
@@ -19,11 +20,15 @@ pub struct Cli {
 enum Command {
     /// Synthesise the spectral ocean: print its statistics as JSON, or draw it.
     Ocean(ocean::OceanArgs),
+    /// Hull hydrostatics and the built-in vessel library.
+    #[command(subcommand)]
+    Hull(hull::HullCommand),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Ocean(args) => ocean::run(args),
+        Command::Hull(cmd) => hull::run(cmd),
     }
 }

@@ -1,0 +1,363 @@
+//! Per-triangle hull forces, equations (33)-(40): buoyancy, pressure drag, friction with the
+//! wind-driven current, and aerodynamic drag, summed into one wrench about the centre of
+//! gravity.
+
+use aeolus_ocean::{SurfaceSample, WaterSurface};
+use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::clip::{DepthTriangle, clip};
+use crate::coefficients::{DragCurve, ittc_1957};
+use crate::{HullError, HullMesh, Wrench};
+
+/// Position, orientation and velocity of a vessel, world frame.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BodyState {
+    /// Position of the body-frame origin, m.
+    pub position: DVec3,
+    /// Orientation (body → world).
+    pub orientation: DQuat,
+    /// Velocity of the centre of gravity U, m/s.
+    pub linear_velocity: DVec3,
+    /// Angular velocity Ω, rad/s.
+    pub angular_velocity: DVec3,
+}
+
+/// The wind: speed U10 and the direction it blows toward.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct Wind {
+    /// U10, m/s.
+    pub speed: f64,
+    /// Direction the wind blows toward, rad counterclockwise from +x (east).
+    pub direction: f64,
+}
+
+impl Wind {
+    /// Unit vector W̃ of the paper (horizontal).
+    pub fn unit(&self) -> DVec3 {
+        DVec3::new(self.direction.cos(), self.direction.sin(), 0.0)
+    }
+}
+
+/// Which hydrostatic force eq. (34) stands for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HydrostaticForm {
+    /// Eq. (34) as printed: F_B = ρ·A·C_h·g·(n·ẑ)·ẑ, the vertical part only. Exact for force
+    /// and moment in still water; drops the horizontal Froude-Krylov force of waves. Default.
+    #[default]
+    Vertical,
+    /// The whole pressure force −p·A·n with p = −ρ·g·C_h: also the horizontal wave forces.
+    FullPressure,
+}
+
+/// Which friction force eq. (37) stands for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionForm {
+    /// Skin friction on the tangential relative velocity, F = −½·ρ·C_F·A·|V_t|·V_t, with
+    /// the water moving at the wave particle velocity plus the wind-driven current
+    /// w_C·U10·W̃. Default: eq. (37) as printed is dimensionally a mass flow (kg/s), and its
+    /// factor (1 − n·V̂)(n·V̂) vanishes for flow along the surface, where friction is largest.
+    #[default]
+    Tangential,
+    /// Eq. (37) as printed: ρ·A·s_F·(W̃·w_C·U10 − V), s_F = (1 − n·V̂)(n·V̂)·C_F(Re).
+    Paper,
+}
+
+/// Which aerodynamic force eq. (40) stands for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AeroForm {
+    /// Pressure of the apparent wind (wind minus the point's velocity) on the emerged faces
+    /// that face it, along the wind: F = ½·ρ_air·C_air·A·max(0, −n·V̂_a)·|V_a|²·V̂_a.
+    /// Default: eq. (40) as printed, summed over a closed emerged surface, cancels to zero
+    /// (its leeward faces pull upwind as hard as the windward ones push), and it ignores
+    /// the vessel's own speed through the air.
+    #[default]
+    ApparentWind,
+    /// Eq. (40) as printed: F_AD = −½·ρ_air·A·U10²·W̃·(n·W̃) on every emerged face.
+    Paper,
+}
+
+/// The constants and model choices of the hull forces. Defaults from Table 1.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HullForceParams {
+    /// Sea water density ρ_sea, kg/m³. Default 1025.
+    pub water_density: f64,
+    /// Air density ρ_air, kg/m³. Default 1.225.
+    pub air_density: f64,
+    /// Dynamic viscosity of sea water μ_sea (20 °C), N·s/m². Default 0.00109.
+    pub water_viscosity: f64,
+    /// Gravitational acceleration g, m/s². Default 9.81.
+    pub gravity: f64,
+    /// Form of the hydrostatic force. Default `vertical` (eq. 34 as printed).
+    pub hydrostatics: HydrostaticForm,
+    /// Pressure-drag coefficient curve C_D(Re) of eq. (35). Default Morrison's sphere curve.
+    pub drag_curve: DragCurve,
+    /// Exponent q ≥ 1 of eq. (35): drag ∝ |V|^q, implemented as
+    /// F = −½·ρ·A·C_D·(n·V̂)·|V|^q·n (|V| in m/s). Default 2, the dimensionally sound
+    /// quadratic drag. The paper uses q = 1 and no ½, a linear damping in which C_D carries
+    /// units of m/s; q = 1 with `drag_scale` = 2 reproduces it.
+    pub drag_exponent: f64,
+    /// Multiplier on C_D (a tuning knob for a hull's resistance). Default 1.
+    pub drag_scale: f64,
+    /// Form of the friction force. Default `tangential`.
+    pub friction: FrictionForm,
+    /// Wind-driven surface current factor w_C of eq. (37): the current is w_C·U10 along
+    /// the wind. Default 0.03 (the surface drift is about 3 % of U10).
+    pub current_factor: f64,
+    /// Form of the aerodynamic force. Default `apparent_wind`.
+    pub aero: AeroForm,
+    /// Aerodynamic pressure coefficient of the emerged faces. Default 1 (eq. 40 has none).
+    pub air_drag_coefficient: f64,
+}
+
+impl Default for HullForceParams {
+    fn default() -> Self {
+        Self {
+            water_density: 1025.0,
+            air_density: 1.225,
+            water_viscosity: 0.00109,
+            gravity: 9.81,
+            hydrostatics: HydrostaticForm::Vertical,
+            drag_curve: DragCurve::MorrisonSphere,
+            drag_exponent: 2.0,
+            drag_scale: 1.0,
+            friction: FrictionForm::Tangential,
+            current_factor: 0.03,
+            aero: AeroForm::ApparentWind,
+            air_drag_coefficient: 1.0,
+        }
+    }
+}
+
+impl HullForceParams {
+    /// Checks every field; the error names it.
+    pub fn validate(&self) -> Result<(), HullError> {
+        let checks: [(&str, f64, f64, f64); 9] = [
+            ("water_density", self.water_density, 500.0, 2000.0),
+            ("air_density", self.air_density, 0.0, 10.0),
+            ("water_viscosity", self.water_viscosity, 1e-5, 1.0),
+            ("gravity", self.gravity, 1.0, 30.0),
+            ("drag_exponent", self.drag_exponent, 1.0, 3.0),
+            ("drag_scale", self.drag_scale, 0.0, 100.0),
+            ("current_factor", self.current_factor, 0.0, 1.0),
+            ("air_drag_coefficient", self.air_drag_coefficient, 0.0, 10.0),
+            (
+                "drag_curve",
+                match self.drag_curve {
+                    DragCurve::Constant(c) => c,
+                    DragCurve::MorrisonSphere => 1.0,
+                },
+                0.0,
+                100.0,
+            ),
+        ];
+        for (field, v, lo, hi) in checks {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                return Err(HullError::invalid(
+                    field,
+                    v,
+                    format!("a finite value in [{lo}, {hi}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The wrench on a hull and its parts, all about the centre of gravity, world frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HullWrench {
+    /// Everything summed (eq. 39 over wet pieces plus eq. 40 over dry ones).
+    pub total: Wrench,
+    /// Hydrostatic part, eq. (34).
+    pub buoyancy: Wrench,
+    /// Pressure drag, eq. (35).
+    pub pressure_drag: Wrench,
+    /// Friction and current, eq. (37).
+    pub friction: Wrench,
+    /// Aerodynamic drag, eq. (40).
+    pub aero: Wrench,
+    /// Wetted area, m².
+    pub wetted_area: f64,
+    /// Displaced volume, m³ (from the vertical hydrostatic force: |F_z|/(ρ·g) in still water).
+    pub displaced_volume: f64,
+}
+
+/// Scratch for the hull forces: world-frame vertices and their water samples. Holds no
+/// state between calls; one per thread.
+#[derive(Clone, Debug, Default)]
+pub struct HullForces {
+    world: Vec<DVec3>,
+    horizontal: Vec<[f64; 2]>,
+    water: Vec<SurfaceSample>,
+}
+
+impl HullForces {
+    /// Empty scratch (it grows to the largest mesh seen).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The wrench on `mesh` (body frame, centre of gravity `cog` in the body frame, axial
+    /// length `length` for the Reynolds number, eq. 36) moving as `state` in `water` under
+    /// `wind`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute(
+        &mut self,
+        mesh: &HullMesh,
+        cog: DVec3,
+        length: f64,
+        state: &BodyState,
+        water: &impl WaterSurface,
+        wind: &Wind,
+        params: &HullForceParams,
+    ) -> HullWrench {
+        // Vertices to world, and one water sample under each (shared by its triangles).
+        self.world.clear();
+        self.world.extend(
+            mesh.vertices
+                .iter()
+                .map(|&v| state.position + state.orientation * v),
+        );
+        self.horizontal.clear();
+        self.horizontal
+            .extend(self.world.iter().map(|p| [p.x, p.y]));
+        water.samples(&self.horizontal, &mut self.water);
+
+        let g_world = state.position + state.orientation * cog;
+        let rho = params.water_density;
+        let w_unit = wind.unit();
+        let current = w_unit * (params.current_factor * wind.speed);
+        // Eq. (36): one Reynolds number per vessel, from its speed and axial length.
+        let speed = state.linear_velocity.length();
+        let re = rho * speed * length / params.water_viscosity;
+        let c_d = params.drag_scale * params.drag_curve.at(re);
+        let c_f = ittc_1957(re);
+        let q = params.drag_exponent;
+
+        let mut out = HullWrench::default();
+        for tri in &mesh.triangles {
+            let idx = tri.map(|i| i as usize);
+            let points = idx.map(|i| self.world[i]);
+            let depths = idx.map(|i| self.world[i].z - self.water[i].elevation);
+            let cross = (points[1] - points[0]).cross(points[2] - points[0]);
+            let n = cross.normalize_or_zero();
+            let clipped = clip(&DepthTriangle { points, depths });
+            for piece in clipped.wet() {
+                let area = piece.area();
+                let c = piece.centroid();
+                let c_h = piece.centroid_depth();
+                out.wetted_area += area;
+                // Eq. (34), applied at the centre of pressure (exact for planar facets).
+                let f_b = match params.hydrostatics {
+                    HydrostaticForm::Vertical => {
+                        DVec3::Z * (rho * area * c_h * params.gravity * n.z)
+                    }
+                    HydrostaticForm::FullPressure => n * (rho * area * c_h * params.gravity),
+                };
+                out.buoyancy += Wrench::at(f_b, piece.centre_of_pressure(), g_world);
+                // Eq. (33), relative to the water (wave orbital velocity, interpolated at C
+                // from the corners, plus the wind-driven current).
+                let water_velocity =
+                    interpolate_velocity(&self.water, idx, piece, &points) + current;
+                let v = state.linear_velocity + state.angular_velocity.cross(c - g_world)
+                    - water_velocity;
+                let v_len = v.length();
+                if v_len > 0.0 {
+                    let v_hat = v / v_len;
+                    let cos = n.dot(v_hat);
+                    // Eq. (35) with the dynamic-pressure ½: −½·ρ·A·(n·V̂)·|V|^q·C_D·n.
+                    // powf is a libm call; the default quadratic law needs none.
+                    let v_q = if q == 2.0 {
+                        v_len * v_len
+                    } else {
+                        v_len.powf(q)
+                    };
+                    let f_d = n * (-0.5 * rho * area * cos * v_q * c_d);
+                    out.pressure_drag += Wrench::at(f_d, c, g_world);
+                    let f_f = match params.friction {
+                        FrictionForm::Tangential => {
+                            let vt = v - n * v.dot(n);
+                            vt * (-0.5 * rho * c_f * area * vt.length())
+                        }
+                        FrictionForm::Paper => {
+                            let point_v = v + water_velocity;
+                            let s_f = (1.0 - cos) * cos * c_f;
+                            (current - point_v) * (rho * area * s_f)
+                        }
+                    };
+                    out.friction += Wrench::at(f_f, c, g_world);
+                }
+            }
+            for piece in clipped.dry() {
+                let area = piece.area();
+                let c = piece.centroid();
+                let f_a = match params.aero {
+                    AeroForm::ApparentWind => {
+                        let point_v =
+                            state.linear_velocity + state.angular_velocity.cross(c - g_world);
+                        let va = w_unit * wind.speed - point_v;
+                        let va_len = va.length();
+                        if va_len > 0.0 {
+                            let va_hat = va / va_len;
+                            let facing = (-n.dot(va_hat)).max(0.0);
+                            va_hat
+                                * (0.5
+                                    * params.air_density
+                                    * params.air_drag_coefficient
+                                    * area
+                                    * facing
+                                    * va_len
+                                    * va_len)
+                        } else {
+                            DVec3::ZERO
+                        }
+                    }
+                    AeroForm::Paper => {
+                        w_unit
+                            * (-0.5
+                                * params.air_density
+                                * area
+                                * wind.speed
+                                * wind.speed
+                                * n.dot(w_unit))
+                    }
+                };
+                out.aero += Wrench::at(f_a, c, g_world);
+            }
+        }
+        out.displaced_volume = out.buoyancy.force.z / (rho * params.gravity);
+        out.total = out.buoyancy + out.pressure_drag + out.friction + out.aero;
+        out
+    }
+}
+
+/// The water velocity at a piece's centroid, interpolated linearly from the parent
+/// triangle's corner samples (barycentric coordinates of the centroid in the parent).
+fn interpolate_velocity(
+    water: &[SurfaceSample],
+    idx: [usize; 3],
+    piece: &DepthTriangle,
+    parent: &[DVec3; 3],
+) -> DVec3 {
+    let v = idx.map(|i| DVec3::from_array(water[i].velocity));
+    if v[0] == v[1] && v[1] == v[2] {
+        return v[0];
+    }
+    let [a, b, c] = *parent;
+    let p = piece.centroid();
+    let (e0, e1, e2) = (b - a, c - a, p - a);
+    let (d00, d01, d11) = (e0.dot(e0), e0.dot(e1), e1.dot(e1));
+    let (d20, d21) = (e2.dot(e0), e2.dot(e1));
+    let denom = d00 * d11 - d01 * d01;
+    if denom <= 0.0 {
+        return (v[0] + v[1] + v[2]) / 3.0;
+    }
+    let l1 = (d11 * d20 - d01 * d21) / denom;
+    let l2 = (d00 * d21 - d01 * d20) / denom;
+    v[0] * (1.0 - l1 - l2) + v[1] * l1 + v[2] * l2
+}
