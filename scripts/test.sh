@@ -26,8 +26,18 @@ cargo fmt --all -- --check
 step "cargo clippy --workspace -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
-step "cargo test (release)"
-cargo test --release --workspace --exclude aeolus-pyaeolus
-
 step "benches, one quick pass each (cargo bench -- --test)"
 cargo bench --workspace --exclude aeolus-pyaeolus -- --test
+
+step "cargo test (release)"
+log=$(mktemp)
+set +e
+cargo test --release --workspace --exclude aeolus-pyaeolus 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+read -r passed failed < <(awk '/^test result:/ {
+    for (i = 1; i < NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i }
+} END { print p + 0, f + 0 }' "$log")
+rm -f "$log"
+printf '\nrust: %s passed, %s failed\n' "$passed" "$failed"
+exit "$status"

@@ -232,8 +232,15 @@ impl HullForces {
         let rho = params.water_density;
         let w_unit = wind.unit();
         let current = w_unit * (params.current_factor * wind.speed);
-        // Eq. (36): one Reynolds number per vessel, from its speed and axial length.
-        let speed = state.linear_velocity.length();
+        // Eq. (36): one Reynolds number per vessel, from its axial length and a flow speed.
+        // The paper takes the vessel's speed |U|; a hull that turns, heaves or rolls on the
+        // spot would then get Re → 0 and the Stokes branch of C_D ∝ 1/Re, multiplied by
+        // the facets' |V|² from the rotation, would blow up. The flow speed used here is
+        // max(|U|, |Ω|·L/2), the largest speed of the hull through the water to first order.
+        let speed = state
+            .linear_velocity
+            .length()
+            .max(state.angular_velocity.length() * 0.5 * length);
         let re = rho * speed * length / params.water_viscosity;
         let c_d = params.drag_scale * params.drag_curve.at(re);
         let c_f = ittc_1957(re);

@@ -226,8 +226,15 @@ impl HullShape {
             for k in 0..p {
                 let (a, b) = (ring(s, k), ring(s, k + 1));
                 let (c, d) = (ring(s + 1, k + 1), ring(s + 1, k));
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
+                // Split each quad along mirrored diagonals on the two sides of the centre
+                // plane, so that the mesh, and every force on it, is port-starboard symmetric.
+                if k < p / 2 {
+                    triangles.push([a, b, c]);
+                    triangles.push([a, c, d]);
+                } else {
+                    triangles.push([a, b, d]);
+                    triangles.push([b, c, d]);
+                }
             }
         }
         // End caps: a fan around each end section's centroid.

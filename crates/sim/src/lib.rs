@@ -11,3 +11,4 @@
 
 pub mod ocean_report;
 pub mod picture;
+pub mod world;

@@ -1,0 +1,142 @@
+//! Who steers a vessel: a fixed command, the caller, or an autopilot toward waypoints.
+
+use aeolus_hull::Action;
+use serde::{Deserialize, Serialize};
+
+/// What a controller sees of its vessel, world frame, SI.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ControllerInput {
+    /// Position (east, north), m.
+    pub position: [f64; 2],
+    /// Heading, rad counterclockwise from east.
+    pub heading: f64,
+    /// Speed over ground, m/s.
+    pub speed: f64,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f64,
+    /// Time step, s.
+    pub dt: f64,
+}
+
+/// The controller of a vessel, as a scenario names it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// A fixed command.
+    Constant {
+        /// Thrust command ∈ [−1, 1].
+        thrust: f64,
+        /// Yaw command ∈ [−1, 1].
+        yaw: f64,
+    },
+    /// Actions set through the API each step (for learning agents). Zero until set.
+    External,
+    /// Heading PID toward the next waypoint at a cruise speed.
+    Autopilot {
+        /// Cruise speed, m/s.
+        speed: f64,
+        /// A waypoint counts as reached within this distance, m. Default 15 (the paper's).
+        #[serde(default = "default_radius")]
+        radius: f64,
+    },
+}
+
+fn default_radius() -> f64 {
+    15.0
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        Self::Constant {
+            thrust: 0.0,
+            yaw: 0.0,
+        }
+    }
+}
+
+/// A controller: one action per step from what it sees.
+pub trait Controller: Send {
+    /// The action for this step.
+    fn act(&mut self, input: &ControllerInput) -> Action;
+    /// Waypoints reached so far.
+    fn waypoints_reached(&self) -> usize {
+        0
+    }
+}
+
+/// [`ControllerSpec::Constant`].
+#[derive(Clone, Copy, Debug)]
+pub struct Constant(pub Action);
+
+impl Controller for Constant {
+    fn act(&mut self, _: &ControllerInput) -> Action {
+        self.0
+    }
+}
+
+/// [`ControllerSpec::External`]: the last action set through the API.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct External(pub Action);
+
+impl Controller for External {
+    fn act(&mut self, _: &ControllerInput) -> Action {
+        self.0
+    }
+}
+
+/// [`ControllerSpec::Autopilot`]: a heading PID toward the next waypoint and a
+/// proportional speed loop.
+#[derive(Clone, Debug)]
+pub struct Autopilot {
+    waypoints: Vec<[f64; 2]>,
+    next: usize,
+    speed: f64,
+    radius: f64,
+    integral: f64,
+}
+
+impl Autopilot {
+    /// An autopilot over `waypoints` at `speed` (m/s), switching within `radius` (m).
+    pub fn new(waypoints: Vec<[f64; 2]>, speed: f64, radius: f64) -> Self {
+        Self {
+            waypoints,
+            next: 0,
+            speed,
+            radius,
+            integral: 0.0,
+        }
+    }
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}
+
+impl Controller for Autopilot {
+    fn act(&mut self, input: &ControllerInput) -> Action {
+        while let Some(wp) = self.waypoints.get(self.next) {
+            let d = (wp[0] - input.position[0]).hypot(wp[1] - input.position[1]);
+            if d > self.radius {
+                break;
+            }
+            self.next += 1;
+        }
+        let Some(wp) = self.waypoints.get(self.next) else {
+            // Done: stop the engine and hold the rudder amidships.
+            return Action::new(0.0, 0.0).expect("zero is a valid action");
+        };
+        let bearing = (wp[1] - input.position[1]).atan2(wp[0] - input.position[0]);
+        let error = wrap_angle(bearing - input.heading);
+        self.integral = (self.integral + error * input.dt).clamp(-1.0, 1.0);
+        // Gains for a yaw response of a few seconds; the rate term damps overshoot.
+        let yaw = (1.5 * error + 0.1 * self.integral - 0.8 * input.yaw_rate).clamp(-1.0, 1.0);
+        let thrust = (0.3 + 0.5 * (self.speed - input.speed)).clamp(-1.0, 1.0);
+        Action::new(thrust, yaw).expect("clamped to [-1, 1]")
+    }
+
+    fn waypoints_reached(&self) -> usize {
+        self.next
+    }
+}

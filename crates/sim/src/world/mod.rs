@@ -1,0 +1,12 @@
+//! The world: scenario (model), sea, vessels as rapier bodies, controllers, and the step.
+
+pub mod controller;
+pub mod sea;
+pub mod spec;
+#[allow(clippy::module_inception)]
+pub mod world;
+
+pub use controller::{Controller, ControllerInput, ControllerSpec};
+pub use sea::Sea;
+pub use spec::{ScenarioSpec, SeaSpec, StartPose, VesselEntry};
+pub use world::{VesselBody, World, WorldError};

@@ -1,0 +1,104 @@
+//! The scenario: an immutable, serde (de)serialisable description of a world (the model).
+
+use std::path::PathBuf;
+
+use aeolus_hull::HullForceParams;
+use aeolus_ocean::OceanParams;
+use serde::{Deserialize, Serialize};
+
+use super::controller::ControllerSpec;
+
+/// The sea of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SeaSpec {
+    /// Still water at z = 0 with a steady wind (for calm-water trials and hydrostatics).
+    Calm {
+        /// U10, m/s. Default 0.
+        #[serde(default)]
+        wind_speed: f64,
+        /// Direction the wind blows toward, degrees counterclockwise from east. Default 0.
+        #[serde(default)]
+        wind_direction_deg: f64,
+    },
+    /// The spectral ocean; its wind (U10 and direction) also drives the aerodynamic forces.
+    Waves(OceanParams),
+}
+
+impl Default for SeaSpec {
+    fn default() -> Self {
+        Self::Calm {
+            wind_speed: 0.0,
+            wind_direction_deg: 0.0,
+        }
+    }
+}
+
+/// Where a vessel starts.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartPose {
+    /// East, m.
+    pub x: f64,
+    /// North, m.
+    pub y: f64,
+    /// Height of the body origin (the keel of the built-in hulls), m. Default 0: the
+    /// vessel is released with its keel at the still-water level.
+    #[serde(default)]
+    pub z: f64,
+    /// Heading, degrees counterclockwise from east.
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Initial forward speed, m/s.
+    #[serde(default)]
+    pub speed: f64,
+}
+
+/// One vessel of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VesselEntry {
+    /// Name in the summary and recording.
+    pub name: String,
+    /// Vessel TOML file, or the name of a built-in vessel (`motorboat`, `workboat`, `ferry`,
+    /// `cargo`, `barge`).
+    pub vessel: PathBuf,
+    /// Start pose and speed.
+    pub start: StartPose,
+    /// Who steers it.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// Waypoints (east, north), m, for the autopilot.
+    #[serde(default)]
+    pub waypoints: Vec<[f64; 2]>,
+}
+
+/// A whole scenario. Every field has a default except the vessels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Seed of every random draw (the sea). Default 0.
+    #[serde(default)]
+    pub seed: u64,
+    /// Physics time step Δt, s. Default 0.02 (the paper's).
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Duration, s. Default 60.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// The sea.
+    #[serde(default)]
+    pub sea: SeaSpec,
+    /// Hull force model parameters.
+    #[serde(default)]
+    pub hull_forces: HullForceParams,
+    /// The vessels.
+    pub vessels: Vec<VesselEntry>,
+}
+
+fn default_dt() -> f64 {
+    0.02
+}
+fn default_duration() -> f64 {
+    60.0
+}

@@ -1,0 +1,287 @@
+//! The world: rapier rigid bodies moved by hull forces and thrusters on a shared sea (the
+//! data), built from a [`ScenarioSpec`] (the model).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use aeolus_hull::library::builtin_vessels;
+use aeolus_hull::{Action, BodyState, HullForces, HullWrench, ThrusterState, Vessel, Wind};
+use glam::{DQuat, DVec3, Quat, Vec3};
+use rapier3d::prelude::*;
+
+use super::controller::{
+    Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External,
+};
+use super::sea::Sea;
+use super::spec::ScenarioSpec;
+
+/// Errors building a world: the message names the file, the key and what is allowed.
+#[derive(Debug, thiserror::Error)]
+pub enum WorldError {
+    /// A value in the scenario is invalid.
+    #[error("scenario `{key}`: {message}")]
+    Invalid {
+        /// Key path in the scenario (`vessels[1].start`).
+        key: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+}
+
+fn invalid(key: impl Into<String>, message: impl Into<String>) -> WorldError {
+    WorldError::Invalid {
+        key: key.into(),
+        message: message.into(),
+    }
+}
+
+/// One vessel of the world: the handle of its body, its model and its actuator state.
+pub struct VesselBody {
+    /// Name from the scenario.
+    pub name: String,
+    /// The rapier body.
+    pub body: RigidBodyHandle,
+    /// Hull, mass properties and thrusters (shared, immutable).
+    pub vessel: Arc<Vessel>,
+    /// Actuator state of each thruster.
+    pub thrusters: Vec<ThrusterState>,
+    /// Who steers it.
+    pub controller: Box<dyn Controller>,
+    /// The hull wrench of the last step, world frame, about the centre of gravity.
+    pub last_wrench: HullWrench,
+    /// The action of the last step.
+    pub last_action: Action,
+}
+
+impl std::fmt::Debug for VesselBody {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VesselBody")
+            .field("name", &self.name)
+            .field("body", &self.body)
+            .finish()
+    }
+}
+
+/// The mutable state of a simulation.
+pub struct World {
+    /// The scenario it was built from.
+    pub spec: ScenarioSpec,
+    /// rapier's sets and pipelines, all public.
+    pub physics: PhysicsWorld,
+    /// The sea, shared by every vessel.
+    pub sea: Sea,
+    /// The wind (drives the sea's spectrum and the aerodynamic forces).
+    pub wind: Wind,
+    /// The vessels.
+    pub vessels: Vec<VesselBody>,
+    /// Simulation time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    forces: HullForces,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World")
+            .field("time", &self.time)
+            .field("vessels", &self.vessels)
+            .finish()
+    }
+}
+
+fn load_vessel(name: &Path, base: &Path) -> Result<Vessel, String> {
+    let key = name.to_string_lossy();
+    if let Some(b) = builtin_vessels().into_iter().find(|b| b.spec.name == key) {
+        let mesh = b.shape.mesh(b.resolution).map_err(|e| e.to_string())?;
+        return Vessel::from_spec(b.spec, mesh).map_err(|e| e.to_string());
+    }
+    Vessel::load(&base.join(name)).map_err(|e| e.to_string())
+}
+
+impl World {
+    /// Builds the world of `spec`; vessel files are looked up relative to `base`.
+    pub fn new(spec: &ScenarioSpec, base: &Path) -> Result<Self, WorldError> {
+        if !(spec.dt.is_finite() && spec.dt > 0.0 && spec.dt <= 0.1) {
+            return Err(invalid("dt", format!("{} s: allowed (0, 0.1] s", spec.dt)));
+        }
+        if !(spec.duration.is_finite() && spec.duration >= 0.0) {
+            return Err(invalid(
+                "duration",
+                format!("{} s: allowed a finite time ≥ 0 s", spec.duration),
+            ));
+        }
+        spec.hull_forces
+            .validate()
+            .map_err(|e| invalid("hull_forces", e.to_string()))?;
+        let (sea, wind) =
+            Sea::new(&spec.sea, spec.seed).map_err(|e| invalid("sea", e.to_string()))?;
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vec3::new(0.0, 0.0, -spec.hull_forces.gravity as f32);
+        physics.integration_parameters.dt = spec.dt as f32;
+        let mut vessels = Vec::with_capacity(spec.vessels.len());
+        for (i, entry) in spec.vessels.iter().enumerate() {
+            let key = |k: &str| format!("vessels[{i}].{k}");
+            let vessel = load_vessel(&entry.vessel, base).map_err(|e| invalid(key("vessel"), e))?;
+            let s = entry.start;
+            if ![s.x, s.y, s.z, s.heading_deg, s.speed]
+                .iter()
+                .all(|v| v.is_finite())
+            {
+                return Err(invalid(
+                    key("start"),
+                    format!("{s:?}: allowed finite values"),
+                ));
+            }
+            let heading = s.heading_deg.to_radians();
+            let rotation = Quat::from_rotation_z(heading as f32);
+            let cog = vessel.cog.as_vec3();
+            let i3 = vessel.inertia;
+            let inertia = rapier3d::math::Matrix::from_cols(
+                i3.x_axis.as_vec3(),
+                i3.y_axis.as_vec3(),
+                i3.z_axis.as_vec3(),
+            );
+            let body = RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(
+                    Vec3::new(s.x as f32, s.y as f32, s.z as f32),
+                    rotation,
+                ))
+                .linvel(rotation * Vec3::new(s.speed as f32, 0.0, 0.0))
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    cog,
+                    vessel.spec.mass as f32,
+                    inertia,
+                ))
+                .can_sleep(false)
+                .build();
+            let handle = physics.insert_body(body);
+            let points: Vec<Vec3> = vessel.mesh.vertices.iter().map(|v| v.as_vec3()).collect();
+            let collider = ColliderBuilder::convex_hull(&points)
+                .ok_or_else(|| invalid(key("vessel"), "its hull has no convex hull (flat mesh?)"))?
+                .density(0.0)
+                .active_events(ActiveEvents::COLLISION_EVENTS)
+                .build();
+            let collider = physics.insert_collider(collider, Some(handle));
+            let _ = collider;
+            // Mass properties are otherwise computed at the first step, after the first
+            // impulses would have been applied to a body of zero mass.
+            let colliders = &physics.colliders;
+            physics.bodies[handle].recompute_mass_properties_from_colliders(colliders);
+            let controller: Box<dyn Controller> = match entry.controller {
+                ControllerSpec::Constant { thrust, yaw } => Box::new(Constant(
+                    Action::new(thrust, yaw)
+                        .map_err(|e| invalid(key("controller"), e.to_string()))?,
+                )),
+                ControllerSpec::External => Box::new(External::default()),
+                ControllerSpec::Autopilot { speed, radius } => {
+                    if !(speed.is_finite() && speed >= 0.0 && radius.is_finite() && radius > 0.0) {
+                        return Err(invalid(
+                            key("controller"),
+                            "autopilot speed ≥ 0 m/s and radius > 0 m",
+                        ));
+                    }
+                    Box::new(Autopilot::new(entry.waypoints.clone(), speed, radius))
+                }
+            };
+            let thrusters = vec![ThrusterState::default(); vessel.spec.thrusters.len()];
+            vessels.push(VesselBody {
+                name: entry.name.clone(),
+                body: handle,
+                vessel: Arc::new(vessel),
+                thrusters,
+                controller,
+                last_wrench: HullWrench::default(),
+                last_action: Action::default(),
+            });
+        }
+        Ok(Self {
+            spec: spec.clone(),
+            physics,
+            sea,
+            wind,
+            vessels,
+            time: 0.0,
+            steps: 0,
+            forces: HullForces::new(),
+        })
+    }
+
+    /// The kinematic state of vessel `i`, f64, world frame.
+    pub fn body_state(&self, i: usize) -> BodyState {
+        let b = &self.physics.bodies[self.vessels[i].body];
+        let pose = b.position();
+        BodyState {
+            position: pose.translation.as_dvec3(),
+            orientation: DQuat::from_xyzw(
+                pose.rotation.x as f64,
+                pose.rotation.y as f64,
+                pose.rotation.z as f64,
+                pose.rotation.w as f64,
+            )
+            .normalize(),
+            linear_velocity: b.linvel().as_dvec3(),
+            angular_velocity: b.angvel().as_dvec3(),
+        }
+    }
+
+    /// Sets the action of an `external` vessel (ignored by the other controllers).
+    pub fn set_external_action(&mut self, i: usize, action: Action) {
+        let v = &mut self.vessels[i];
+        v.controller = Box::new(External(action));
+    }
+
+    /// One step of Δt: the sea advances, every vessel gets its hull wrench and thrust, and
+    /// rapier integrates.
+    pub fn step(&mut self) {
+        let dt = self.spec.dt;
+        self.sea.update(self.time);
+        for i in 0..self.vessels.len() {
+            let state = self.body_state(i);
+            let v = &mut self.vessels[i];
+            let model = &v.vessel;
+            let wrench = self.forces.compute(
+                &model.mesh,
+                model.cog,
+                model.length,
+                &state,
+                &self.sea,
+                &self.wind,
+                &self.spec.hull_forces,
+            );
+            let forward = state.orientation * DVec3::X;
+            let input = ControllerInput {
+                position: [state.position.x, state.position.y],
+                heading: forward.y.atan2(forward.x),
+                speed: state.linear_velocity.truncate().length(),
+                yaw_rate: state.angular_velocity.z,
+                dt,
+            };
+            let action = v.controller.act(&input);
+            let g = state.position + state.orientation * model.cog;
+            let mut total = wrench.total;
+            let speed = state.linear_velocity.length();
+            for (spec, thruster) in model.spec.thrusters.iter().zip(&mut v.thrusters) {
+                spec.step(thruster, action, dt);
+                let (f, p) = spec.body_force(thruster, speed);
+                total += aeolus_hull::Wrench::at(
+                    state.orientation * f,
+                    state.position + state.orientation * p,
+                    g,
+                );
+            }
+            v.last_wrench = wrench;
+            v.last_action = action;
+            // Applied as impulses, changing the velocities before rapier moves the bodies:
+            // that is symplectic Euler. As persistent forces (`add_force`) rapier's position
+            // update used the old velocity, an explicit Euler step whose energy grows by
+            // (ω·Δt)² a step: a floating barge's heave doubled in amplitude every few cycles.
+            let body = &mut self.physics.bodies[v.body];
+            body.apply_impulse((total.force * dt).as_vec3(), true);
+            body.apply_torque_impulse((total.torque * dt).as_vec3(), true);
+        }
+        self.physics.step();
+        self.time += dt;
+        self.steps += 1;
+    }
+}

@@ -1,0 +1,182 @@
+//! The world against analytic hydrostatics: a barge settles at its draft with the
+//! hydrostatic heave period; the motorboat coasts down; same spec, same trajectory.
+
+use std::path::Path;
+
+use aeolus_sim::world::{ControllerSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, World};
+
+fn scenario(
+    vessel: &str,
+    start: StartPose,
+    controller: ControllerSpec,
+    duration: f64,
+) -> ScenarioSpec {
+    ScenarioSpec {
+        seed: 1,
+        dt: 0.02,
+        duration,
+        sea: SeaSpec::Calm {
+            wind_speed: 0.0,
+            wind_direction_deg: 0.0,
+        },
+        hull_forces: Default::default(),
+        vessels: vec![VesselEntry {
+            name: vessel.into(),
+            vessel: vessel.into(),
+            start,
+            controller,
+            waypoints: vec![],
+        }],
+    }
+}
+
+fn run(spec: &ScenarioSpec, mut each: impl FnMut(&World)) -> World {
+    let mut world = World::new(spec, Path::new(".")).unwrap();
+    let steps = (spec.duration / spec.dt).round() as usize;
+    for _ in 0..steps {
+        world.step();
+        each(&world);
+    }
+    world
+}
+
+#[test]
+fn a_released_barge_settles_at_its_draft_with_the_hydrostatic_heave_period() {
+    // 20 t in a 10 m × 4 m box: draft m/(ρLB) = 0.4878 m; released 0.3 m too high.
+    let draft = 20_000.0 / (1025.0 * 40.0);
+    let start = StartPose {
+        z: -draft + 0.3,
+        ..Default::default()
+    };
+    let spec = scenario("barge", start, ControllerSpec::default(), 40.0);
+    let mut z = Vec::new();
+    let world = run(&spec, |w| z.push(w.body_state(0).position.z));
+    // Settled: the last 5 s average at the analytic draft.
+    let tail = &z[z.len() - 250..];
+    let mean = tail.iter().sum::<f64>() / tail.len() as f64;
+    assert!(
+        (mean + draft).abs() < 0.01 * draft,
+        "settled keel at {mean}, expected {}",
+        -draft
+    );
+    // Period from the first upward crossings of the equilibrium: the force model has no
+    // added mass or wave radiation, so the period is 2π·√(m/(ρ·g·A_wp)) (1.401 s); the drag
+    // damping lengthens it by under 1 %. Bound 10 %.
+    let crossings: Vec<f64> = z
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0] < -draft && w[1] >= -draft)
+        .map(|(i, _)| (i + 1) as f64 * 0.02)
+        .collect();
+    assert!(crossings.len() >= 3, "no oscillation: {crossings:?}");
+    let period = (crossings[2] - crossings[0]) / 2.0;
+    let analytic = 2.0 * std::f64::consts::PI * (20_000.0 / (1025.0 * 9.81 * 40.0f64)).sqrt();
+    assert!(
+        (period - analytic).abs() < 0.1 * analytic,
+        "period {period} s vs {analytic} s"
+    );
+    assert!(world.time > 39.9);
+}
+
+#[test]
+fn the_motorboat_coasts_down_monotonically_and_straight() {
+    let start = StartPose {
+        z: -0.45,
+        speed: 10.0,
+        ..Default::default()
+    };
+    let spec = scenario(
+        "motorboat",
+        start,
+        ControllerSpec::Constant {
+            thrust: 0.0,
+            yaw: 0.0,
+        },
+        30.0,
+    );
+    let mut speeds = Vec::new();
+    let mut lateral: f64 = 0.0;
+    run(&spec, |w| {
+        let s = w.body_state(0);
+        speeds.push(s.linear_velocity.length());
+        lateral = lateral.max(s.position.y.abs());
+    });
+    // After the first second (the release settles the hull into the water), the speed only
+    // falls: drag and friction never push.
+    for w in speeds[50..].windows(2) {
+        assert!(w[1] <= w[0] + 1e-6, "speed rose from {} to {}", w[0], w[1]);
+    }
+    assert!(
+        speeds[speeds.len() - 1] < 0.5 * speeds[50],
+        "{} → {}",
+        speeds[50],
+        speeds[speeds.len() - 1]
+    );
+    // The hull is port-starboard symmetric: no drift off the straight line.
+    assert!(lateral < 1e-3, "drifted {lateral} m sideways");
+}
+
+#[test]
+fn the_same_spec_gives_the_same_trajectory() {
+    let start = StartPose {
+        z: -0.4,
+        heading_deg: 30.0,
+        speed: 5.0,
+        ..Default::default()
+    };
+    let spec = scenario(
+        "motorboat",
+        start,
+        ControllerSpec::Constant {
+            thrust: 0.7,
+            yaw: 0.4,
+        },
+        10.0,
+    );
+    let hash = |w: &World| {
+        let s = w.body_state(0);
+        [s.position, s.linear_velocity, s.angular_velocity]
+            .iter()
+            .flat_map(|v| v.to_array())
+            .map(f64::to_bits)
+            .collect::<Vec<_>>()
+    };
+    let a = hash(&run(&spec, |_| {}));
+    let b = hash(&run(&spec, |_| {}));
+    assert_eq!(a, b);
+}
+
+#[test]
+fn vessels_stay_finite_in_waves() {
+    let spec = ScenarioSpec {
+        sea: SeaSpec::Waves(aeolus_ocean::OceanParams {
+            wind_speed: 8.0,
+            grid: 64,
+            cascade_sizes: vec![200.0, 50.0],
+            ..Default::default()
+        }),
+        ..scenario(
+            "motorboat",
+            StartPose {
+                z: -0.45,
+                speed: 5.0,
+                ..Default::default()
+            },
+            ControllerSpec::Constant {
+                thrust: 0.5,
+                yaw: 0.2,
+            },
+            4.0,
+        )
+    };
+    let world = run(&spec, |w| {
+        let s = w.body_state(0);
+        assert!(
+            s.position.is_finite()
+                && s.linear_velocity.is_finite()
+                && s.angular_velocity.is_finite()
+        );
+    });
+    // Still afloat: the keel within a metre of the mean surface.
+    assert!(world.body_state(0).position.z.abs() < 1.0);
+}
