@@ -77,6 +77,8 @@ struct Stencil {
     corners: [usize; 4],
     tx: f32,
     ty: f32,
+    /// Grid cells per metre, to turn per-cell differences into per-metre derivatives.
+    scale: f32,
 }
 
 impl Stencil {
@@ -95,6 +97,7 @@ impl Stencil {
             corners: [ix * n + iy, ix1 * n + iy, ix * n + iy1, ix1 * n + iy1],
             tx: (u - fu as f64) as f32,
             ty: (v - fv as f64) as f32,
+            scale: cascade.cells_per_metre as f32,
         }
     }
 
@@ -104,6 +107,18 @@ impl Stencil {
         let bottom = a + (b - a) * self.tx;
         let top = c + (d - c) * self.tx;
         bottom + (top - bottom) * self.ty
+    }
+
+    /// The bilinear value and its exact derivatives along x and y (per metre).
+    #[inline(always)]
+    fn sample_with_gradient(&self, buffer: &[Complex32]) -> [Complex32; 3] {
+        let [a, b, c, d] = self.corners.map(|i| buffer[i]);
+        let bottom = a + (b - a) * self.tx;
+        let top = c + (d - c) * self.tx;
+        let value = bottom + (top - bottom) * self.ty;
+        let ddx = ((b - a) + ((d - c) - (b - a)) * self.ty) * self.scale;
+        let ddy = (top - bottom) * self.scale;
+        [value, ddx, ddy]
     }
 }
 
@@ -117,25 +132,23 @@ fn floor_i64(x: f64) -> i64 {
 
 /// Most Newton steps the displacement inversion takes.
 ///
-/// Newton's method on x0 + λ·D(x0) = p, with the spectral Jacobian I + λ·∇D, converges
-/// quadratically wherever the surface does not fold (J > 0): two or three steps reach
-/// [`INVERSION_TOLERANCE`] on any sea that does not break.
+/// Newton's method on x0 + λ·D(x0) = p, with the exact Jacobian I + λ·∇D of the bilinearly
+/// interpolated displacement, converges quadratically wherever the surface does not fold
+/// (J > 0): two or three steps reach [`INVERSION_TOLERANCE`] on any sea that does not break.
 pub const MAX_INVERSION_ITERATIONS: usize = 8;
 
-/// Step below which the displacement inversion stops, m. The elevation error it leaves is
-/// second order in this step (the last step is applied to the height to first order).
+/// Step below which the displacement inversion stops, m. The horizontal error it leaves is
+/// second order in this step; the elevation error, that times the slope.
 pub const INVERSION_TOLERANCE: f64 = 1e-4;
 
 /// The surface geometry summed over cascades at one undisplaced point x0.
 #[derive(Clone, Copy, Debug, Default)]
 struct Local {
-    /// λ·D_x, λ·D_y, m.
-    d: [f64; 2],
-    /// ∂(λD_x)/∂x, ∂(λD_y)/∂y, ∂(λD_x)/∂y.
+    /// ∂(λD_x)/∂x, ∂(λD_y)/∂y, ∂(λD_x)/∂y (spectral).
     dxx: f64,
     dyy: f64,
     dxy: f64,
-    /// h, m, and ∂h/∂x, ∂h/∂y.
+    /// h, m, and ∂h/∂x, ∂h/∂y (spectral).
     h: f64,
     hx: f64,
     hy: f64,
@@ -160,67 +173,84 @@ impl OceanField {
         d
     }
 
-    /// Displacement, its derivatives, height and slopes at x0 — one stencil per cascade.
+    /// Displacement and its bilinear Jacobian at x0: (D, [[∂Dx/∂x, ∂Dx/∂y], [∂Dy/∂x, ∂Dy/∂y]]).
     #[inline]
-    fn local_at(&self, x0: f64, y0: f64) -> Local {
+    fn displacement_and_jacobian(&self, x0: f64, y0: f64) -> ([f64; 2], [[f64; 2]; 2]) {
+        let (mut d, mut j) = ([0.0f64; 2], [[0.0f64; 2]; 2]);
+        for c in &self.cascades {
+            let [v, dx, dy] =
+                Stencil::new(c, x0, y0).sample_with_gradient(c.pair(FieldPair::Displacement));
+            d[0] += v.re as f64;
+            d[1] += v.im as f64;
+            j[0][0] += dx.re as f64;
+            j[0][1] += dy.re as f64;
+            j[1][0] += dx.im as f64;
+            j[1][1] += dy.im as f64;
+        }
+        (d, j)
+    }
+
+    /// Height, slopes and displacement derivatives at x0 — one stencil per cascade.
+    #[inline]
+    fn local_at(&self, x0: f64, y0: f64, full: bool) -> Local {
         let mut l = Local::default();
         for c in &self.cascades {
             let st = Stencil::new(c, x0, y0);
-            let d = st.sample(c.pair(FieldPair::Displacement));
-            let stretch = st.sample(c.pair(FieldPair::Stretch));
             let hs = st.sample(c.pair(FieldPair::HeightShear));
-            let slope = st.sample(c.pair(FieldPair::Slope));
-            l.d[0] += d.re as f64;
-            l.d[1] += d.im as f64;
-            l.dxx += stretch.re as f64;
-            l.dyy += stretch.im as f64;
-            l.dxy += hs.im as f64;
             l.h += hs.re as f64;
-            l.hx += slope.re as f64;
-            l.hy += slope.im as f64;
+            if full {
+                let stretch = st.sample(c.pair(FieldPair::Stretch));
+                let slope = st.sample(c.pair(FieldPair::Slope));
+                l.dxy += hs.im as f64;
+                l.dxx += stretch.re as f64;
+                l.dyy += stretch.im as f64;
+                l.hx += slope.re as f64;
+                l.hy += slope.im as f64;
+            }
         }
         l
     }
 
-    /// Newton inversion of the displacement: the undisplaced point x0 whose displaced
-    /// position x0 + λ·D(x0) is the world point p, the geometry at the last point evaluated,
-    /// and the last step taken from it.
-    fn invert(&self, x: f64, y: f64) -> ([f64; 2], Local, [f64; 2]) {
+    /// The undisplaced point x0 whose displaced position x0 + λ·D(x0) is the world point
+    /// (x, y), by Newton's method (see [`MAX_INVERSION_ITERATIONS`]).
+    pub fn lagrangian_origin(&self, x: f64, y: f64) -> [f64; 2] {
         let mut x0 = [x, y];
-        let mut local = self.local_at(x, y);
-        let mut step = [0.0; 2];
-        for i in 0..MAX_INVERSION_ITERATIONS {
+        for _ in 0..MAX_INVERSION_ITERATIONS {
+            let (d, j) = self.displacement_and_jacobian(x0[0], x0[1]);
             // Residual r = x0 + D − p; solve (I + ∇D)·Δ = −r.
-            let r = [x0[0] + local.d[0] - x, x0[1] + local.d[1] - y];
-            let (a, b, c) = (1.0 + local.dxx, local.dxy, 1.0 + local.dyy);
-            let det = a * c - b * b;
-            step = if det > 0.05 {
-                [-(c * r[0] - b * r[1]) / det, -(a * r[1] - b * r[0]) / det]
+            let r = [x0[0] + d[0] - x, x0[1] + d[1] - y];
+            let (a, b, c, e) = (1.0 + j[0][0], j[0][1], j[1][0], 1.0 + j[1][1]);
+            let det = a * e - b * c;
+            let step = if det > 0.05 {
+                [-(e * r[0] - b * r[1]) / det, -(a * r[1] - c * r[0]) / det]
             } else {
                 // Folded or nearly folded surface: fall back to the fixed-point step.
                 [-r[0], -r[1]]
             };
-            let converged =
-                step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE;
-            if converged || i + 1 == MAX_INVERSION_ITERATIONS {
+            x0 = [x0[0] + step[0], x0[1] + step[1]];
+            if step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE {
                 break;
             }
-            x0 = [x0[0] + step[0], x0[1] + step[1]];
-            local = self.local_at(x0[0], x0[1]);
         }
-        ([x0[0] + step[0], x0[1] + step[1]], local, step)
-    }
-
-    /// The undisplaced point x0 whose displaced position x0 + λ·D(x0) is the world point
-    /// (x, y).
-    pub fn lagrangian_origin(&self, x: f64, y: f64) -> [f64; 2] {
-        self.invert(x, y).0
+        x0
     }
 }
 
 impl WaterSurface for OceanField {
     fn sample(&self, x: f64, y: f64) -> SurfaceSample {
-        let (x0, l, step) = self.invert(x, y);
+        self.sample_at_origin(self.lagrangian_origin(x, y))
+    }
+
+    fn elevation(&self, x: f64, y: f64) -> f64 {
+        let x0 = self.lagrangian_origin(x, y);
+        self.local_at(x0[0], x0[1], false).h
+    }
+}
+
+impl OceanField {
+    /// The surface sample above the undisplaced point x0.
+    fn sample_at_origin(&self, x0: [f64; 2]) -> SurfaceSample {
+        let l = self.local_at(x0[0], x0[1], true);
         let mut velocity = [0.0f64; 3];
         if self.has_velocity {
             for c in &self.cascades {
@@ -250,15 +280,10 @@ impl WaterSurface for OceanField {
             [0.0, 0.0, 1.0]
         };
         SurfaceSample {
-            elevation: l.h + l.hx * step[0] + l.hy * step[1],
+            elevation: l.h,
             normal,
             velocity,
             jacobian,
         }
-    }
-
-    fn elevation(&self, x: f64, y: f64) -> f64 {
-        let (_, l, step) = self.invert(x, y);
-        l.h + l.hx * step[0] + l.hy * step[1]
     }
 }
