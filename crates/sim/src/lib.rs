@@ -11,4 +11,6 @@
 
 pub mod ocean_report;
 pub mod picture;
+pub mod run;
+pub mod scenario_file;
 pub mod world;

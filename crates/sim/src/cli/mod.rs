@@ -2,6 +2,7 @@
 
 mod hull;
 mod ocean;
+mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -12,12 +13,15 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "aeolus", version, about, long_about = None)]
 pub struct Cli {
+    /// What to do. Without a subcommand, `aeolus` runs the embedded default scenario.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a scenario headless and print a JSON summary (the embedded default with no file).
+    Run(run::RunArgs),
     /// Synthesise the spectral ocean: print its statistics as JSON, or draw it.
     Ocean(ocean::OceanArgs),
     /// Hull hydrostatics and the built-in vessel library.
@@ -28,7 +32,9 @@ enum Command {
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Ocean(args) => ocean::run(args),
-        Command::Hull(cmd) => hull::run(cmd),
+        None => run::run(run::RunArgs::default()),
+        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Ocean(args)) => ocean::run(args),
+        Some(Command::Hull(cmd)) => hull::run(cmd),
     }
 }

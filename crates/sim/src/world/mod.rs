@@ -9,4 +9,4 @@ pub mod world;
 pub use controller::{Controller, ControllerInput, ControllerSpec};
 pub use sea::Sea;
 pub use spec::{ScenarioSpec, SeaSpec, StartPose, VesselEntry};
-pub use world::{VesselBody, World, WorldError};
+pub use world::{CollisionFlags, VesselBody, World, WorldError};

@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use super::controller::ControllerSpec;
 
-/// The sea of a scenario.
+/// The sea of a scenario: a `[sea.calm]` or a `[sea.waves]` table. (Externally tagged, so
+/// that a wrong value is reported with its key.)
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SeaSpec {
     /// Still water at z = 0 with a steady wind (for calm-water trials and hydrostatics).
     Calm {

@@ -35,12 +35,32 @@ fn invalid(key: impl Into<String>, message: impl Into<String>) -> WorldError {
     }
 }
 
+/// What a vessel touched during the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CollisionFlags {
+    /// In contact with another vessel.
+    pub vessel: bool,
+    /// In contact with anything else (terrain, obstacles).
+    pub terrain: bool,
+}
+
+impl CollisionFlags {
+    /// In contact with anything.
+    pub fn any(&self) -> bool {
+        self.vessel || self.terrain
+    }
+}
+
 /// One vessel of the world: the handle of its body, its model and its actuator state.
 pub struct VesselBody {
     /// Name from the scenario.
     pub name: String,
     /// The rapier body.
     pub body: RigidBodyHandle,
+    /// Its collider (the convex hull of the hull mesh).
+    pub collider: ColliderHandle,
+    /// Contacts during the last step.
+    pub collision: CollisionFlags,
     /// Hull, mass properties and thrusters (shared, immutable).
     pub vessel: Arc<Vessel>,
     /// Actuator state of each thruster.
@@ -119,8 +139,27 @@ impl World {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vec3::new(0.0, 0.0, -spec.hull_forces.gravity as f32);
         physics.integration_parameters.dt = spec.dt as f32;
-        let mut vessels = Vec::with_capacity(spec.vessels.len());
+        if spec.vessels.is_empty() {
+            return Err(invalid("vessels", "at least one vessel is needed"));
+        }
+        let mut vessels: Vec<VesselBody> = Vec::with_capacity(spec.vessels.len());
         for (i, entry) in spec.vessels.iter().enumerate() {
+            if let Some(j) = spec.vessels[..i].iter().position(|o| o.name == entry.name) {
+                return Err(invalid(
+                    format!("vessels[{i}].name"),
+                    format!("`{}` is also the name of vessels[{j}]", entry.name),
+                ));
+            }
+            if let Some(k) = entry
+                .waypoints
+                .iter()
+                .position(|w| !w.iter().all(|v| v.is_finite()))
+            {
+                return Err(invalid(
+                    format!("vessels[{i}].waypoints[{k}]"),
+                    "allowed finite coordinates, m",
+                ));
+            }
             let key = |k: &str| format!("vessels[{i}].{k}");
             let vessel = load_vessel(&entry.vessel, base).map_err(|e| invalid(key("vessel"), e))?;
             let s = entry.start;
@@ -132,6 +171,34 @@ impl World {
                     key("start"),
                     format!("{s:?}: allowed finite values"),
                 ));
+            }
+            // Spawned hulls must not overlap: compare bounding circles in the horizontal plane.
+            let radius = vessel
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| v.truncate().length())
+                .fold(0.0, f64::max);
+            for (j, other) in vessels.iter().enumerate() {
+                let o = spec.vessels[j].start;
+                let r_other = other
+                    .vessel
+                    .mesh
+                    .vertices
+                    .iter()
+                    .map(|v| v.truncate().length())
+                    .fold(0.0, f64::max);
+                let gap = (s.x - o.x).hypot(s.y - o.y);
+                if gap < radius + r_other {
+                    return Err(invalid(
+                        key("start"),
+                        format!(
+                            "overlaps vessels[{j}] (`{}`): centres {gap:.1} m apart, at least {:.1} m needed",
+                            other.name,
+                            radius + r_other
+                        ),
+                    ));
+                }
             }
             let heading = s.heading_deg.to_radians();
             let rotation = Quat::from_rotation_z(heading as f32);
@@ -163,7 +230,6 @@ impl World {
                 .active_events(ActiveEvents::COLLISION_EVENTS)
                 .build();
             let collider = physics.insert_collider(collider, Some(handle));
-            let _ = collider;
             // Mass properties are otherwise computed at the first step, after the first
             // impulses would have been applied to a body of zero mass.
             let colliders = &physics.colliders;
@@ -188,6 +254,8 @@ impl World {
             vessels.push(VesselBody {
                 name: entry.name.clone(),
                 body: handle,
+                collider,
+                collision: CollisionFlags::default(),
                 vessel: Arc::new(vessel),
                 thrusters,
                 controller,
@@ -281,7 +349,32 @@ impl World {
             body.apply_torque_impulse((total.torque * dt).as_vec3(), true);
         }
         self.physics.step();
+        self.update_collisions();
         self.time += dt;
         self.steps += 1;
+    }
+
+    /// Sets each vessel's collision flags from the narrow phase's active contacts.
+    fn update_collisions(&mut self) {
+        for i in 0..self.vessels.len() {
+            let mine = self.vessels[i].collider;
+            let mut flags = CollisionFlags::default();
+            for pair in self.physics.narrow_phase.contact_pairs_with(mine) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == mine {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                if self.vessels.iter().any(|v| v.collider == other) {
+                    flags.vessel = true;
+                } else {
+                    flags.terrain = true;
+                }
+            }
+            self.vessels[i].collision = flags;
+        }
     }
 }

@@ -1,0 +1,86 @@
+//! `aeolus run`: a scenario, headless, to its end; a JSON summary on stdout.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use aeolus_sim::run::run_scenario;
+use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Options of `aeolus run`.
+#[derive(Debug, Default, Args)]
+pub struct RunArgs {
+    /// Scenario TOML file. [default: the embedded crossing encounter,
+    /// assets/scenarios/default.toml]
+    scenario: Option<PathBuf>,
+    /// Simulated duration, s (overrides the scenario's).
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Seed of the run (overrides the scenario's).
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Worker threads (results are identical for any count). [default: all cores]
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(args: RunArgs) -> Result<(), String> {
+    let (mut spec, base) = match &args.scenario {
+        Some(path) => (
+            load_scenario(path)?,
+            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        ),
+        None => (
+            parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
+            PathBuf::from("."),
+        ),
+    };
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(format!(
+                "invalid --duration {d}: allowed a finite time ≥ 0 s"
+            ));
+        }
+        spec.duration = d;
+    }
+    if let Some(seed) = args.seed {
+        spec.seed = seed;
+    }
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if !(1..=1024).contains(&threads) {
+        return Err(format!("invalid --threads {threads}: allowed 1 to 1024"));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0).with_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {per_sec}, eta {eta}")
+                .map_err(|e| e.to_string())?,
+        )
+    };
+    let result = pool.install(|| {
+        run_scenario(&spec, &base, |step, total| {
+            if step == 1 {
+                bar.set_length(total);
+            }
+            bar.set_position(step);
+        })
+    });
+    bar.finish_and_clear();
+    let (_world, summary) = result.map_err(|e| e.to_string())?;
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?
+    );
+    Ok(())
+}

@@ -1,0 +1,112 @@
+//! Scenario files: the shipped encounters behave as their geometry says, and bad files fail
+//! with the file, the key and what is allowed.
+
+use std::path::{Path, PathBuf};
+
+use aeolus_sim::run::run_scenario;
+use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+use aeolus_sim::world::{SeaSpec, World};
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenarios")
+        .join(name)
+}
+
+#[test]
+fn head_on_autopilots_without_avoidance_collide() {
+    let spec = load_scenario(&scenario("head_on.toml")).unwrap();
+    let (_, summary) = run_scenario(&spec, Path::new("."), |_, _| {}).unwrap();
+    let ego = &summary.vessels["ego"];
+    assert!(ego.vessel_collisions >= 1, "{ego:?}");
+    assert!(summary.vessels["target"].vessel_collisions >= 1);
+    // They met about 250 m from each start, at the 10 m/s the autopilots hold.
+    assert!(
+        (ego.mean_speed_m_s - 10.0).abs() < 1.5,
+        "{}",
+        ego.mean_speed_m_s
+    );
+}
+
+#[test]
+fn offset_tracks_pass_clear() {
+    let mut spec = load_scenario(&scenario("head_on.toml")).unwrap();
+    // Calm water keeps the test quick; the encounter is the same.
+    spec.sea = SeaSpec::default();
+    for (v, y) in spec.vessels.iter_mut().zip([25.0, -25.0]) {
+        v.start.y = y;
+        v.waypoints = vec![[-v.waypoints[0][0].signum() * -300.0, y]];
+    }
+    let (_, summary) = run_scenario(&spec, Path::new("."), |_, _| {}).unwrap();
+    let ego = &summary.vessels["ego"];
+    assert_eq!(ego.vessel_collisions, 0, "{ego:?}");
+    assert!(ego.min_separation_m["target"] > 30.0 && ego.min_separation_m["target"] < 60.0);
+}
+
+#[test]
+fn every_shipped_scenario_and_the_default_build_a_world() {
+    for name in [
+        "head_on.toml",
+        "crossing.toml",
+        "overtaking.toml",
+        "default.toml",
+    ] {
+        let spec = load_scenario(&scenario(name)).unwrap();
+        World::new(&spec, Path::new(".")).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let embedded = parse_scenario(DEFAULT_SCENARIO, "default").unwrap();
+    assert_eq!(embedded, load_scenario(&scenario("default.toml")).unwrap());
+}
+
+#[test]
+fn bad_scenarios_name_the_key() {
+    let base = std::fs::read_to_string(scenario("head_on.toml")).unwrap();
+    let cases = [
+        (
+            base.replace("duration = 40.0", "duration = 40.0\ndurration = 3.0"),
+            "durration",
+        ),
+        (
+            base.replace("wind_speed = 4.0", "wind_speed = \"fast\""),
+            "wind_speed",
+        ),
+        (
+            base.replace(
+                "kind = \"autopilot\", speed = 10.0",
+                "kind = \"autopilot\", speed = 10.0, sped = 1.0",
+            ),
+            "sped",
+        ),
+    ];
+    for (text, key) in cases {
+        let err = parse_scenario(&text, "bad.toml").unwrap_err();
+        assert!(
+            err.contains(key) && err.contains("bad.toml"),
+            "{key}: {err}"
+        );
+    }
+    let world_err = |text: &str| {
+        World::new(&parse_scenario(text, "bad.toml").unwrap(), Path::new("."))
+            .unwrap_err()
+            .to_string()
+    };
+    let overlap = base.replace("x = 250.0, y = 0.0", "x = -247.0, y = 1.0");
+    assert!(
+        world_err(&overlap).contains("vessels[1].start")
+            && world_err(&overlap).contains("overlaps")
+    );
+    let nan = base.replace("x = 250.0", "x = nan");
+    assert!(world_err(&nan).contains("vessels[1].start"));
+    let missing = base.replace(
+        "vessel = \"motorboat\"\nstart = { x = 250.0",
+        "vessel = \"no/such.toml\"\nstart = { x = 250.0",
+    );
+    assert!(
+        world_err(&missing).contains("vessels[1].vessel")
+            && world_err(&missing).contains("no/such.toml")
+    );
+    let fetch = base.replace("fetch = 5000.0", "fetch = -1.0");
+    assert!(world_err(&fetch).contains("fetch"));
+    let dt = base.replace("dt = 0.02", "dt = 0.5");
+    assert!(world_err(&dt).contains("dt"));
+}
