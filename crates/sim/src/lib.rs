@@ -13,4 +13,5 @@ pub mod ocean_report;
 pub mod picture;
 pub mod run;
 pub mod scenario_file;
+pub mod terrain;
 pub mod world;

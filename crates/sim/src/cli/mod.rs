@@ -3,6 +3,7 @@
 mod hull;
 mod ocean;
 mod run;
+mod terrain;
 
 use clap::{Parser, Subcommand};
 
@@ -24,6 +25,8 @@ enum Command {
     Run(run::RunArgs),
     /// Synthesise the spectral ocean: print its statistics as JSON, or draw it.
     Ocean(ocean::OceanArgs),
+    /// A procedural island (the paper's Algorithm 2): statistics and a relief picture.
+    Terrain(terrain::TerrainArgs),
     /// Hull hydrostatics and the built-in vessel library.
     #[command(subcommand)]
     Hull(hull::HullCommand),
@@ -36,5 +39,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Ocean(args)) => ocean::run(args),
         Some(Command::Hull(cmd)) => hull::run(cmd),
+        Some(Command::Terrain(args)) => terrain::run(args),
     }
 }

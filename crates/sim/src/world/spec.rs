@@ -7,6 +7,7 @@ use aeolus_ocean::OceanParams;
 use serde::{Deserialize, Serialize};
 
 use super::controller::ControllerSpec;
+use crate::terrain::IslandSpec;
 
 /// The sea of a scenario: a `[sea.calm]` or a `[sea.waves]` table. (Externally tagged, so
 /// that a wrong value is reported with its key.)
@@ -93,6 +94,9 @@ pub struct ScenarioSpec {
     /// Hull force model parameters.
     #[serde(default)]
     pub hull_forces: HullForceParams,
+    /// Procedural islands and reefs (Algorithm 2). Default none.
+    #[serde(default)]
+    pub islands: Vec<IslandSpec>,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
 }

@@ -13,7 +13,8 @@ use super::controller::{
     Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External,
 };
 use super::sea::Sea;
-use super::spec::ScenarioSpec;
+use super::spec::{ScenarioSpec, SeaSpec};
+use crate::terrain::{Heightmap, island_heights};
 
 /// Errors building a world: the message names the file, the key and what is allowed.
 #[derive(Debug, thiserror::Error)]
@@ -94,6 +95,8 @@ pub struct World {
     pub wind: Wind,
     /// The vessels.
     pub vessels: Vec<VesselBody>,
+    /// The islands' heightmaps (their colliders are in `physics`).
+    pub terrain: Vec<Heightmap>,
     /// Simulation time, s.
     pub time: f64,
     /// Steps taken.
@@ -139,6 +142,62 @@ impl World {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vec3::new(0.0, 0.0, -spec.hull_forces.gravity as f32);
         physics.integration_parameters.dt = spec.dt as f32;
+        // Terrain: one fixed heightfield collider per island, on a flat seabed at the depth.
+        let seabed = match &spec.sea {
+            SeaSpec::Waves(p) => p.depth,
+            SeaSpec::Calm { .. } => 150.0,
+        };
+        let mut terrain = Vec::with_capacity(spec.islands.len());
+        for (k, island) in spec.islands.iter().enumerate() {
+            let key = |f: &str| format!("islands[{k}].{f}");
+            if !(island.size.is_finite() && island.size > 0.0 && island.size <= 1e5) {
+                return Err(invalid(
+                    key("size"),
+                    format!("{} m: allowed (0, 1e5] m", island.size),
+                ));
+            }
+            if !(8..=2048).contains(&island.grid) {
+                return Err(invalid(
+                    key("grid"),
+                    format!("{}: allowed [8, 2048]", island.grid),
+                ));
+            }
+            if !island.centre.iter().all(|v| v.is_finite()) {
+                return Err(invalid(key("centre"), "allowed finite coordinates, m"));
+            }
+            let map = island_heights(
+                island,
+                island.seed.unwrap_or(spec.seed.wrapping_add(k as u64)),
+                seabed,
+            );
+            let n = map.n;
+            // parry's heightfield is Y-up over (x, z) with rows along z; rotated +90° about x
+            // its z rows run along −y, so row i holds the world row n − 1 − i.
+            let mut data = vec![0.0f32; n * n];
+            for i in 0..n {
+                for j in 0..n {
+                    data[i + j * n] = map.heights[(n - 1 - i) * n + j] as f32;
+                }
+            }
+            let heights = rapier3d::parry::utils::Array2::new(n, n, data);
+            let collider = ColliderBuilder::heightfield(
+                heights,
+                Vec3::new(island.size as f32, 1.0, island.size as f32),
+            )
+            .position(Pose::from_parts(
+                Vec3::new(island.centre[0] as f32, island.centre[1] as f32, 0.0),
+                Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            ))
+            .build();
+            physics.insert_collider(collider, None);
+            terrain.push(map);
+        }
+        let ground = |x: f64, y: f64| {
+            terrain
+                .iter()
+                .filter_map(|m| m.height_at(x, y))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
         if spec.vessels.is_empty() {
             return Err(invalid("vessels", "at least one vessel is needed"));
         }
@@ -158,6 +217,32 @@ impl World {
                 return Err(invalid(
                     format!("vessels[{i}].waypoints[{k}]"),
                     "allowed finite coordinates, m",
+                ));
+            }
+            // A waypoint or start on land (or in less than 1 m of water) cannot be reached.
+            if let Some(k) = entry
+                .waypoints
+                .iter()
+                .position(|w| ground(w[0], w[1]) > -1.0)
+            {
+                let w = entry.waypoints[k];
+                return Err(invalid(
+                    format!("vessels[{i}].waypoints[{k}]"),
+                    format!(
+                        "({}, {}) is inside an island (terrain at {:.1} m); allowed: water deeper than 1 m",
+                        w[0],
+                        w[1],
+                        ground(w[0], w[1])
+                    ),
+                ));
+            }
+            if ground(entry.start.x, entry.start.y) > -1.0 {
+                return Err(invalid(
+                    format!("vessels[{i}].start"),
+                    format!(
+                        "({}, {}) is inside an island; allowed: water deeper than 1 m",
+                        entry.start.x, entry.start.y
+                    ),
                 ));
             }
             let key = |k: &str| format!("vessels[{i}].{k}");
@@ -221,6 +306,7 @@ impl World {
                     inertia,
                 ))
                 .can_sleep(false)
+                .ccd_enabled(true)
                 .build();
             let handle = physics.insert_body(body);
             let points: Vec<Vec3> = vessel.mesh.vertices.iter().map(|v| v.as_vec3()).collect();
@@ -269,6 +355,7 @@ impl World {
             sea,
             wind,
             vessels,
+            terrain,
             time: 0.0,
             steps: 0,
             forces: HullForces::new(),
