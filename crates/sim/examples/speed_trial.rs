@@ -17,6 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         duration: 60.0,
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
+        islands: vec![],
         vessels: vec![VesselEntry {
             name: vessel.clone(),
             vessel: vessel.into(),

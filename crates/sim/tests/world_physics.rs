@@ -20,6 +20,7 @@ fn scenario(
             wind_direction_deg: 0.0,
         },
         hull_forces: Default::default(),
+        islands: vec![],
         vessels: vec![VesselEntry {
             name: vessel.into(),
             vessel: vessel.into(),
