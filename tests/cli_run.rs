@@ -12,7 +12,15 @@ fn aeolus(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn the_default_scenario_runs_and_summarises_every_vessel() {
-    let out = aeolus(&["run", "--duration", "2", "--quiet", "--threads", "1"]);
+    let out = aeolus(&[
+        "run",
+        "--duration",
+        "2",
+        "--quiet",
+        "--threads",
+        "1",
+        "--no-record",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -39,7 +47,15 @@ fn the_default_scenario_runs_and_summarises_every_vessel() {
         assert!((15.0..25.0).contains(&d), "{name}: {d} m");
     }
     // Same seed, any thread count: the same numbers.
-    let again = aeolus(&["run", "--duration", "2", "--quiet", "--threads", "2"]);
+    let again = aeolus(&[
+        "run",
+        "--duration",
+        "2",
+        "--quiet",
+        "--threads",
+        "2",
+        "--no-record",
+    ]);
     let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
     assert_eq!(v["vessels"], w["vessels"]);
 }
@@ -55,7 +71,7 @@ fn bad_scenarios_fail_with_the_file_and_key() {
         .unwrap()
         .replace("speed = 10.0 }\nwaypoints", "speed = -3.0 }\nwaypoints");
     std::fs::write(&path, text).unwrap();
-    let out = aeolus(&["run", path.to_str().unwrap(), "--quiet"]);
+    let out = aeolus(&["run", path.to_str().unwrap(), "--quiet", "--no-record"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("vessels[0].controller"), "{err}");

@@ -18,6 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
         islands: vec![],
+        recording: Default::default(),
         vessels: vec![VesselEntry {
             name: vessel.clone(),
             vessel: vessel.into(),

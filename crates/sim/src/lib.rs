@@ -11,6 +11,7 @@
 
 pub mod ocean_report;
 pub mod picture;
+pub mod recording;
 pub mod run;
 pub mod scenario_file;
 pub mod terrain;

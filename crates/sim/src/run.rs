@@ -7,6 +7,7 @@ use std::time::Instant;
 use glam::DVec3;
 use serde::Serialize;
 
+use crate::recording::{Recorder, RecordingError};
 use crate::world::{ScenarioSpec, World, WorldError};
 
 /// What one vessel did during a run.
@@ -39,6 +40,10 @@ pub struct VesselSummary {
 pub struct RunSummary {
     /// Seed of the run.
     pub seed: u64,
+    /// Whether the run was stopped before its duration (Ctrl-C).
+    pub interrupted: bool,
+    /// The recording written, if any, and its frames.
+    pub recording: Option<RecordingSummary>,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Physics steps.
@@ -49,6 +54,24 @@ pub struct RunSummary {
     pub real_time_factor: f64,
     /// Per vessel, by name.
     pub vessels: BTreeMap<String, VesselSummary>,
+}
+
+/// The recording of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordingSummary {
+    /// The MCAP file.
+    pub path: String,
+    /// Frames recorded.
+    pub frames: u64,
+}
+
+/// Options of [`run_scenario`] beyond the scenario itself.
+#[derive(Debug, Default)]
+pub struct RunOptions<'a> {
+    /// Record to this MCAP file.
+    pub record: Option<&'a Path>,
+    /// Checked every step: when set, the run stops early (and the recording is finished).
+    pub stop: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
 /// Roll and pitch (rad) of a body orientation: the angles of its forward and port axes
@@ -67,9 +90,49 @@ fn roll_pitch(q: glam::DQuat) -> (f64, f64) {
 pub fn run_scenario(
     spec: &ScenarioSpec,
     base: &Path,
-    mut progress: impl FnMut(u64, u64),
+    progress: impl FnMut(u64, u64),
 ) -> Result<(World, RunSummary), WorldError> {
+    run_scenario_with(spec, base, &RunOptions::default(), progress).map_err(|e| match e {
+        RunError::World(w) => w,
+        RunError::Recording(_) => unreachable!("no recording was asked for"),
+    })
+}
+
+/// Errors of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scenario could not be built.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// The recording failed.
+    #[error(transparent)]
+    Recording(#[from] RecordingError),
+}
+
+/// [`run_scenario`] with a recording and a stop flag.
+pub fn run_scenario_with(
+    spec: &ScenarioSpec,
+    base: &Path,
+    options: &RunOptions<'_>,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<(World, RunSummary), RunError> {
+    if spec.recording.every == 0 {
+        return Err(WorldError::Invalid {
+            key: "recording.every".into(),
+            message: "0: allowed ≥ 1 step".into(),
+        }
+        .into());
+    }
     let mut world = World::new(spec, base)?;
+    let mut recorder = match options.record {
+        Some(path) => {
+            let mut r = Recorder::create(path, &world)?;
+            r.record(&world);
+            Some(r)
+        }
+        None => None,
+    };
+    let mut interrupted = false;
     let total = (spec.duration / spec.dt).round() as u64;
     let n = world.vessels.len();
     let mut summaries: Vec<VesselSummary> = vec![VesselSummary::default(); n];
@@ -78,7 +141,19 @@ pub fn run_scenario(
     let mut speed_sum = vec![0.0; n];
     let start = Instant::now();
     for step in 1..=total {
+        if options
+            .stop
+            .is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+        {
+            interrupted = true;
+            break;
+        }
         world.step();
+        if let Some(r) = recorder.as_mut() {
+            if step % spec.recording.every == 0 {
+                r.record(&world);
+            }
+        }
         let states: Vec<_> = (0..n).map(|i| world.body_state(i)).collect();
         for i in 0..n {
             let s = &states[i];
@@ -124,8 +199,21 @@ pub fn run_scenario(
         sum.final_position_m = world.body_state(i).position.to_array();
         vessels.insert(world.vessels[i].name.clone(), sum);
     }
+    let recording = match (recorder, options.record) {
+        (Some(r), Some(path)) => {
+            let frames = r.frames();
+            r.finish()?;
+            Some(RecordingSummary {
+                path: path.display().to_string(),
+                frames,
+            })
+        }
+        _ => None,
+    };
     let summary = RunSummary {
         seed: spec.seed,
+        interrupted,
+        recording,
         sim_time_s: world.time,
         steps: world.steps,
         wall_time_s: wall,

@@ -81,6 +81,7 @@ fn a_vessel_driven_ashore_collides_and_does_not_tunnel() {
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
         islands: vec![spec_island],
+        recording: Default::default(),
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),
@@ -136,6 +137,7 @@ fn waypoints_on_land_are_rejected() {
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
         islands: vec![island(2)],
+        recording: Default::default(),
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),

@@ -21,6 +21,7 @@ fn scenario(
         },
         hull_forces: Default::default(),
         islands: vec![],
+        recording: Default::default(),
         vessels: vec![VesselEntry {
             name: vessel.into(),
             vessel: vessel.into(),

@@ -3,7 +3,9 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use aeolus_sim::run::run_scenario;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use aeolus_sim::run::{RunOptions, run_scenario_with};
 use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -26,6 +28,12 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Record the run to this MCAP file (open it in Foxglove). [default: run.mcap]
+    #[arg(long, value_name = "RUN.mcap")]
+    out: Option<PathBuf>,
+    /// Do not record.
+    #[arg(long, conflicts_with = "out")]
+    no_record: bool,
 }
 
 pub fn run(args: RunArgs) -> Result<(), String> {
@@ -68,8 +76,20 @@ pub fn run(args: RunArgs) -> Result<(), String> {
                 .map_err(|e| e.to_string())?,
         )
     };
+    let out = (!args.no_record).then(|| {
+        args.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("run.mcap"))
+    });
+    // Ctrl-C stops the run at the next step; the recording is then finished as usual.
+    static STOP: AtomicBool = AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
+    let options = RunOptions {
+        record: out.as_deref(),
+        stop: Some(&STOP),
+    };
     let result = pool.install(|| {
-        run_scenario(&spec, &base, |step, total| {
+        run_scenario_with(&spec, &base, &options, |step, total| {
             if step == 1 {
                 bar.set_length(total);
             }
@@ -78,6 +98,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     });
     bar.finish_and_clear();
     let (_world, summary) = result.map_err(|e| e.to_string())?;
+    if let Some(r) = &summary.recording {
+        eprintln!(
+            "recorded {} frames to {} (open it in Foxglove with assets/foxglove/aeolus.json)",
+            r.frames, r.path
+        );
+    }
     println!(
         "{}",
         serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?

@@ -94,6 +94,9 @@ pub struct ScenarioSpec {
     /// Hull force model parameters.
     #[serde(default)]
     pub hull_forces: HullForceParams,
+    /// Recording options.
+    #[serde(default)]
+    pub recording: RecordingSpec,
     /// Procedural islands and reefs (Algorithm 2). Default none.
     #[serde(default)]
     pub islands: Vec<IslandSpec>,
@@ -106,4 +109,18 @@ fn default_dt() -> f64 {
 }
 fn default_duration() -> f64 {
     60.0
+}
+
+/// How a run is recorded (the file is named on the command line).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RecordingSpec {
+    /// Record every Nth physics step. Default 5 (10 Hz at Δt = 0.02 s); allowed ≥ 1.
+    pub every: u64,
+}
+
+impl Default for RecordingSpec {
+    fn default() -> Self {
+        Self { every: 5 }
+    }
 }

@@ -1,0 +1,137 @@
+//! MCAP recordings read back with the mcap crate: channels, schemas, counts, timestamps;
+//! an interrupted run still leaves a readable file.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use aeolus_sim::run::{RunOptions, run_scenario_with};
+use aeolus_sim::scenario_file::load_scenario;
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenarios")
+        .join(name)
+}
+
+/// One message read back: topic, schema name, encoding, log time (ns), payload.
+type Recorded = (String, Option<String>, String, u64, Vec<u8>);
+
+fn read(path: &Path) -> Vec<Recorded> {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (
+                m.channel.topic.clone(),
+                m.channel.schema.as_ref().map(|s| s.name.clone()),
+                m.channel.message_encoding.clone(),
+                m.log_time,
+                m.data.to_vec(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_recording_has_every_channel_with_its_schema_and_count() {
+    let mut spec = load_scenario(&scenario("islands.toml")).unwrap();
+    spec.duration = 2.0;
+    let path = std::env::temp_dir().join(format!("aeolus-rec-{}.mcap", std::process::id()));
+    let options = RunOptions {
+        record: Some(&path),
+        stop: None,
+    };
+    let (_, summary) = run_scenario_with(&spec, Path::new("."), &options, |_, _| {}).unwrap();
+    // 100 steps recorded every 5th, plus the initial frame.
+    assert_eq!(summary.recording.as_ref().unwrap().frames, 21);
+    let messages = read(&path);
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for (topic, schema, encoding, _, _) in &messages {
+        *counts.entry(topic.clone()).or_default() += 1;
+        let expected = match topic.as_str() {
+            "/tf" => Some("foxglove.FrameTransforms"),
+            "/scene" | "/ocean" => Some("foxglove.SceneUpdate"),
+            t if t.starts_with("/vessels/") => Some("aeolus.VesselState"),
+            other => panic!("unexpected topic {other}"),
+        };
+        assert_eq!(schema.as_deref(), expected, "{topic}");
+        let enc = if topic.starts_with("/vessels/") {
+            "json"
+        } else {
+            "protobuf"
+        };
+        assert_eq!(encoding, enc, "{topic}");
+    }
+    assert_eq!(counts["/tf"], 21);
+    assert_eq!(counts["/scene"], 1);
+    assert_eq!(counts["/ocean"], 3);
+    for name in ["ego", "north", "east", "west"] {
+        assert_eq!(counts[&format!("/vessels/{name}/state")], 21, "{name}");
+    }
+    // Times are simulation time: 0 to 2 s in 0.1 s frames, in order per topic.
+    let tf: Vec<u64> = messages
+        .iter()
+        .filter(|m| m.0 == "/tf")
+        .map(|m| m.3)
+        .collect();
+    assert_eq!(tf.first(), Some(&0));
+    assert!((*tf.last().unwrap() as f64 - 2e9).abs() < 1e3, "{tf:?}");
+    assert!(
+        tf.windows(2)
+            .all(|w| (w[1] - w[0]) as f64 > 0.99e8 && ((w[1] - w[0]) as f64) < 1.01e8)
+    );
+    // The JSON series parse and carry the plotted fields.
+    let state = messages
+        .iter()
+        .find(|m| m.0 == "/vessels/ego/state")
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&state.4).unwrap();
+    for key in [
+        "speed_m_s",
+        "heading_deg",
+        "roll_deg",
+        "pitch_deg",
+        "heave_m",
+        "thrust",
+        "steering",
+        "collision",
+    ] {
+        assert!(!v[key].is_null(), "{key} missing in {v}");
+    }
+}
+
+#[test]
+fn an_interrupted_run_leaves_a_readable_recording() {
+    let spec = load_scenario(&scenario("head_on.toml")).unwrap();
+    let path = std::env::temp_dir().join(format!("aeolus-stop-{}.mcap", std::process::id()));
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        record: Some(&path),
+        stop: Some(&stop),
+    };
+    let (world, summary) = run_scenario_with(&spec, Path::new("."), &options, |step, _| {
+        if step == 30 {
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+    })
+    .unwrap();
+    assert!(summary.interrupted);
+    assert_eq!(world.steps, 30);
+    let messages = read(&path);
+    assert_eq!(messages.iter().filter(|m| m.0 == "/tf").count(), 7);
+}
+
+#[test]
+fn the_layout_names_recorded_topics() {
+    let layout = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/foxglove/aeolus.json"),
+    )
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&layout).unwrap();
+    let text = v.to_string();
+    for topic in ["/scene", "/ocean", "/vessels/ego/state"] {
+        assert!(text.contains(topic), "the layout does not show {topic}");
+    }
+}
