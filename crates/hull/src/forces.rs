@@ -103,6 +103,13 @@ pub struct HullForceParams {
     pub drag_exponent: f64,
     /// Multiplier on C_D (a tuning knob for a hull's resistance). Default 1.
     pub drag_scale: f64,
+    /// Fraction of eq. (35)'s pull kept on faces turned away from the flow (n·V̂ < 0).
+    /// The paper keeps all of it (1). Behind a transom or a chine the flow separates (and at
+    /// speed ventilates), so the pressure there stays near ambient: the measured C_D(Re)
+    /// already holds the whole body's drag, and applying it again as suction on the lee
+    /// faces double-counts it. With 1 the 300 HP motorboat tops out at 12.7 m/s in calm
+    /// water; with 0 at 22 m/s, against the paper's U_max = 25 m/s. Default 0.
+    pub suction_factor: f64,
     /// Form of the friction force. Default `tangential`.
     pub friction: FrictionForm,
     /// Wind-driven surface current factor w_C of eq. (37): the current is w_C·U10 along
@@ -125,6 +132,7 @@ impl Default for HullForceParams {
             drag_curve: DragCurve::MorrisonSphere,
             drag_exponent: 2.0,
             drag_scale: 1.0,
+            suction_factor: 0.0,
             friction: FrictionForm::Tangential,
             current_factor: 0.03,
             aero: AeroForm::ApparentWind,
@@ -136,7 +144,8 @@ impl Default for HullForceParams {
 impl HullForceParams {
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<(), HullError> {
-        let checks: [(&str, f64, f64, f64); 9] = [
+        let checks: [(&str, f64, f64, f64); 10] = [
+            ("suction_factor", self.suction_factor, 0.0, 1.0),
             ("water_density", self.water_density, 500.0, 2000.0),
             ("air_density", self.air_density, 0.0, 10.0),
             ("water_viscosity", self.water_viscosity, 1e-5, 1.0),
@@ -284,7 +293,12 @@ impl HullForces {
                     } else {
                         v_len.powf(q)
                     };
-                    let f_d = n * (-0.5 * rho * area * cos * v_q * c_d);
+                    let side = if cos < 0.0 {
+                        params.suction_factor
+                    } else {
+                        1.0
+                    };
+                    let f_d = n * (-0.5 * rho * area * cos * v_q * c_d * side);
                     out.pressure_drag += Wrench::at(f_d, c, g_world);
                     let f_f = match params.friction {
                         FrictionForm::Tangential => {

@@ -24,12 +24,19 @@ pub struct BuiltinVessel {
     pub description: &'static str,
 }
 
-fn thruster(position: [f64; 3], power: f64, max_steering_deg: f64) -> ThrusterSpec {
+/// A thruster; `bollard_pull` in N (about 4.4 kgf per HP for the motorboat's high-pitch
+/// outboard, 10-15 kgf per kW for the displacement vessels' larger, slower propellers).
+fn thruster(
+    position: [f64; 3],
+    power: f64,
+    bollard_pull: f64,
+    max_steering_deg: f64,
+) -> ThrusterSpec {
     ThrusterSpec {
         position,
         power,
         efficiency: 0.75,
-        bollard_pull: None,
+        bollard_pull: Some(bollard_pull),
         reverse_fraction: 0.5,
         max_steering_deg,
         thrust_time_constant: 0.5,
@@ -83,7 +90,7 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 3500.0,
                 [-0.6, 0.0, 0.55],
                 25.0,
-                vec![thruster([-4.05, 0.0, 0.05], 300.0 * HORSEPOWER, 30.0)],
+                vec![thruster([-4.05, 0.0, 0.05], 300.0 * HORSEPOWER, 13e3, 30.0)],
             ),
         },
         BuiltinVessel {
@@ -103,7 +110,7 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(12.0, 4.0, 1.2),
                 [0.0, 0.0, 1.3],
                 6.0,
-                vec![thruster([-6.0, 0.0, 0.4], 400e3, 35.0)],
+                vec![thruster([-6.0, 0.0, 0.4], 400e3, 50e3, 35.0)],
             ),
         },
         BuiltinVessel {
@@ -123,7 +130,7 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(40.0, 10.0, 2.5),
                 [0.0, 0.0, 4.0],
                 8.0,
-                vec![thruster([-20.0, 0.0, 0.8], 3e6, 35.0)],
+                vec![thruster([-20.0, 0.0, 0.8], 3e6, 350e3, 35.0)],
             ),
         },
         BuiltinVessel {
@@ -143,7 +150,7 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(120.0, 20.0, 7.0),
                 [0.0, 0.0, 7.5],
                 9.0,
-                vec![thruster([-60.0, 0.0, 2.5], 10e6, 35.0)],
+                vec![thruster([-60.0, 0.0, 2.5], 10e6, 1.2e6, 35.0)],
             ),
         },
         BuiltinVessel {

@@ -1,7 +1,9 @@
 //! A calm-water speed trial: a built-in vessel at full thrust, its speed, sinkage and trim
 //! every 5 s, and the resistance split into pressure drag, friction and air drag.
 //!
-//! `cargo run --release -p aeolus-sim --example speed_trial -- motorboat`
+//! `cargo run --release -p aeolus-sim --example speed_trial -- motorboat`; the environment
+//! variables `SUCTION` and `DRAG_SCALE` override the drag model's `suction_factor` and
+//! `drag_scale`.
 
 use std::path::Path;
 
@@ -16,7 +18,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         dt: 0.02,
         duration: 60.0,
         sea: SeaSpec::default(),
-        hull_forces: Default::default(),
+        hull_forces: aeolus_hull::HullForceParams {
+            suction_factor: std::env::var("SUCTION")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(0.0),
+            drag_scale: std::env::var("DRAG_SCALE")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(1.0),
+            ..Default::default()
+        },
         islands: vec![],
         recording: Default::default(),
         vessels: vec![VesselEntry {
