@@ -1,5 +1,6 @@
 //! The `aeolus` command line: one module per subcommand.
 
+mod bench;
 mod hull;
 mod ocean;
 mod run;
@@ -25,6 +26,9 @@ enum Command {
     Run(run::RunArgs),
     /// Synthesise the spectral ocean: print its statistics as JSON, or draw it.
     Ocean(ocean::OceanArgs),
+    /// Benchmarks of the simulator (JSON).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
     /// A procedural island (the paper's Algorithm 2): statistics and a relief picture.
     Terrain(terrain::TerrainArgs),
     /// Hull hydrostatics and the built-in vessel library.
@@ -40,5 +44,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Some(Command::Ocean(args)) => ocean::run(args),
         Some(Command::Hull(cmd)) => hull::run(cmd),
         Some(Command::Terrain(args)) => terrain::run(args),
+        Some(Command::Bench(cmd)) => bench::run(cmd),
     }
 }

@@ -9,4 +9,4 @@ pub mod world;
 pub use controller::{Controller, ControllerInput, ControllerSpec};
 pub use sea::Sea;
 pub use spec::{RecordingSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry};
-pub use world::{CollisionFlags, VesselBody, World, WorldError};
+pub use world::{CollisionFlags, StepTimings, VesselBody, World, WorldError};

@@ -83,6 +83,17 @@ impl std::fmt::Debug for VesselBody {
     }
 }
 
+/// Wall-clock seconds spent in each stage of [`World::step`], summed over steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StepTimings {
+    /// Advancing the sea (ocean synthesis).
+    pub sea_s: f64,
+    /// Hull forces, controllers and thrusters.
+    pub vessels_s: f64,
+    /// rapier's step and the collision flags.
+    pub physics_s: f64,
+}
+
 /// The mutable state of a simulation.
 pub struct World {
     /// The scenario it was built from.
@@ -101,6 +112,8 @@ pub struct World {
     pub time: f64,
     /// Steps taken.
     pub steps: u64,
+    /// Where the time of the steps went.
+    pub timings: StepTimings,
     forces: HullForces,
 }
 
@@ -358,6 +371,7 @@ impl World {
             terrain,
             time: 0.0,
             steps: 0,
+            timings: StepTimings::default(),
             forces: HullForces::new(),
         })
     }
@@ -390,7 +404,9 @@ impl World {
     /// rapier integrates.
     pub fn step(&mut self) {
         let dt = self.spec.dt;
+        let clock = std::time::Instant::now();
         self.sea.update(self.time);
+        let sea_done = clock.elapsed().as_secs_f64();
         for i in 0..self.vessels.len() {
             let state = self.body_state(i);
             let v = &mut self.vessels[i];
@@ -435,8 +451,13 @@ impl World {
             body.apply_impulse((total.force * dt).as_vec3(), true);
             body.apply_torque_impulse((total.torque * dt).as_vec3(), true);
         }
+        let vessels_done = clock.elapsed().as_secs_f64();
         self.physics.step();
         self.update_collisions();
+        let physics_done = clock.elapsed().as_secs_f64();
+        self.timings.sea_s += sea_done;
+        self.timings.vessels_s += vessels_done - sea_done;
+        self.timings.physics_s += physics_done - vessels_done;
         self.time += dt;
         self.steps += 1;
     }
