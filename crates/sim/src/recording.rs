@@ -124,6 +124,19 @@ fn identity() -> Option<Pose> {
     })
 }
 
+/// Triangle indices of an m × m grid of points (row-major), two triangles per cell.
+fn grid_indices(m: usize) -> Vec<u32> {
+    let mut indices = Vec::with_capacity(6 * (m - 1) * (m - 1));
+    for j in 0..m - 1 {
+        for i in 0..m - 1 {
+            let a = (j * m + i) as u32;
+            let (b, c, d) = (a + 1, a + m as u32 + 1, a + m as u32);
+            indices.extend([a, b, c, a, c, d]);
+        }
+    }
+    indices
+}
+
 impl Recorder {
     /// Creates (or overwrites) `path` and writes the static scene of `world`.
     pub fn create(path: &Path, world: &World) -> Result<Self, RecordingError> {
@@ -245,14 +258,7 @@ impl Recorder {
                     });
                 }
             }
-            let mut indices = Vec::with_capacity(6 * (m - 1) * (m - 1));
-            for j in 0..m - 1 {
-                for i in 0..m - 1 {
-                    let a = (j * m + i) as u32;
-                    let (b, c, d) = (a + 1, a + m as u32 + 1, a + m as u32);
-                    indices.extend([a, b, c, a, c, d]);
-                }
-            }
+            let indices = grid_indices(m);
             entities.push(SceneEntity {
                 timestamp: stamp(0.0),
                 frame_id: "world".into(),
@@ -341,14 +347,7 @@ impl Recorder {
                 points.push(point(DVec3::new(x, y, world.sea.elevation(x, y))));
             }
         }
-        let mut indices = Vec::with_capacity(6 * (m - 1) * (m - 1));
-        for j in 0..m - 1 {
-            for i in 0..m - 1 {
-                let a = (j * m + i) as u32;
-                let (b, cc, d) = (a + 1, a + m as u32 + 1, a + m as u32);
-                indices.extend([a, b, cc, a, cc, d]);
-            }
-        }
+        let indices = grid_indices(m);
         SceneUpdate {
             deletions: vec![],
             entities: vec![SceneEntity {
