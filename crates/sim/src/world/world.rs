@@ -8,6 +8,7 @@ use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{Action, BodyState, HullForces, HullWrench, ThrusterState, Vessel, Wind};
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
+use rayon::prelude::*;
 
 use super::controller::{
     Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External,
@@ -114,7 +115,6 @@ pub struct World {
     pub steps: u64,
     /// Where the time of the steps went.
     pub timings: StepTimings,
-    forces: HullForces,
 }
 
 impl std::fmt::Debug for World {
@@ -372,7 +372,6 @@ impl World {
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
-            forces: HullForces::new(),
         })
     }
 
@@ -407,42 +406,22 @@ impl World {
         let clock = std::time::Instant::now();
         self.sea.update(self.time);
         let sea_done = clock.elapsed().as_secs_f64();
-        for i in 0..self.vessels.len() {
-            let state = self.body_state(i);
-            let v = &mut self.vessels[i];
-            let model = &v.vessel;
-            let wrench = self.forces.compute(
-                &model.mesh,
-                model.cog,
-                model.length,
-                &state,
-                &self.sea,
-                &self.wind,
-                &self.spec.hull_forces,
-            );
-            let forward = state.orientation * DVec3::X;
-            let input = ControllerInput {
-                position: [state.position.x, state.position.y],
-                heading: forward.y.atan2(forward.x),
-                speed: state.linear_velocity.truncate().length(),
-                yaw_rate: state.angular_velocity.z,
-                dt,
-            };
-            let action = v.controller.act(&input);
-            let g = state.position + state.orientation * model.cog;
-            let mut total = wrench.total;
-            let speed = state.linear_velocity.length();
-            for (spec, thruster) in model.spec.thrusters.iter().zip(&mut v.thrusters) {
-                spec.step(thruster, action, dt);
-                let (f, p) = spec.body_force(thruster, speed);
-                total += aeolus_hull::Wrench::at(
-                    state.orientation * f,
-                    state.position + state.orientation * p,
-                    g,
-                );
-            }
-            v.last_wrench = wrench;
-            v.last_action = action;
+        // Vessels are independent within a step: their forces are computed in parallel on the
+        // current rayon pool (one scratch per worker), each from its own state, so the result
+        // does not depend on the thread count. rapier's bodies are then updated in order.
+        let states: Vec<BodyState> = (0..self.vessels.len())
+            .map(|i| self.body_state(i))
+            .collect();
+        let (sea, wind, params) = (&self.sea, &self.wind, &self.spec.hull_forces);
+        let totals: Vec<aeolus_hull::Wrench> = self
+            .vessels
+            .par_iter_mut()
+            .zip(states.par_iter())
+            .map_init(HullForces::new, |forces, (v, state)| {
+                vessel_step(v, state, sea, wind, params, dt, forces)
+            })
+            .collect();
+        for (v, total) in self.vessels.iter().zip(totals) {
             // Applied as impulses, changing the velocities before rapier moves the bodies:
             // that is symplectic Euler. As persistent forces (`add_force`) rapier's position
             // update used the old velocity, an explicit Euler step whose energy grows by
@@ -485,4 +464,51 @@ impl World {
             self.vessels[i].collision = flags;
         }
     }
+}
+
+/// One vessel's share of a step: hull wrench, controller, thrusters. Returns the total
+/// wrench about the centre of gravity, world frame.
+fn vessel_step(
+    v: &mut VesselBody,
+    state: &BodyState,
+    sea: &Sea,
+    wind: &Wind,
+    params: &aeolus_hull::HullForceParams,
+    dt: f64,
+    forces: &mut HullForces,
+) -> aeolus_hull::Wrench {
+    let model = &v.vessel;
+    let wrench = forces.compute(
+        &model.mesh,
+        model.cog,
+        model.length,
+        state,
+        sea,
+        wind,
+        params,
+    );
+    let forward = state.orientation * DVec3::X;
+    let input = ControllerInput {
+        position: [state.position.x, state.position.y],
+        heading: forward.y.atan2(forward.x),
+        speed: state.linear_velocity.truncate().length(),
+        yaw_rate: state.angular_velocity.z,
+        dt,
+    };
+    let action = v.controller.act(&input);
+    let g = state.position + state.orientation * model.cog;
+    let mut total = wrench.total;
+    let speed = state.linear_velocity.length();
+    for (spec, thruster) in model.spec.thrusters.iter().zip(&mut v.thrusters) {
+        spec.step(thruster, action, dt);
+        let (f, p) = spec.body_force(thruster, speed);
+        total += aeolus_hull::Wrench::at(
+            state.orientation * f,
+            state.position + state.orientation * p,
+            g,
+        );
+    }
+    v.last_wrench = wrench;
+    v.last_action = action;
+    total
 }
