@@ -24,6 +24,16 @@ fn boat() -> HullMesh {
 
 const COG: DVec3 = DVec3::new(-0.4, 0.0, 0.55);
 
+/// The wrench on `mesh` moving as `state` on still water under `wind`.
+fn calm(
+    mesh: &HullMesh,
+    state: &BodyState,
+    wind: &Wind,
+    params: &HullForceParams,
+) -> aeolus_hull::HullWrench {
+    HullForces::new().compute(mesh, COG, 8.0, state, &FlatWater::default(), wind, params)
+}
+
 fn afloat(u: DVec3, omega: DVec3) -> BodyState {
     BodyState {
         position: DVec3::new(0.0, 0.0, -0.35),
@@ -43,7 +53,7 @@ proptest! {
         let mesh = boat();
         let state = afloat(DVec3::from_array(u), DVec3::from_array(w));
         let params = HullForceParams { current_factor: 0.0, ..Default::default() };
-        let f = HullForces::new().compute(&mesh, COG, 8.0, &state, &FlatWater::default(), &Wind::default(), &params);
+        let f = calm(&mesh, &state, &Wind::default(), &params);
         let power = |w: aeolus_hull::Wrench| w.force.dot(state.linear_velocity) + w.torque.dot(state.angular_velocity);
         let scale = 1.0 + f.pressure_drag.force.length() * (1.0 + state.linear_velocity.length());
         prop_assert!(power(f.pressure_drag) <= 1e-9 * scale, "pressure drag power {}", power(f.pressure_drag));
@@ -55,12 +65,9 @@ proptest! {
 #[test]
 fn at_rest_in_calm_air_there_is_no_drag() {
     let mesh = boat();
-    let f = HullForces::new().compute(
+    let f = calm(
         &mesh,
-        COG,
-        8.0,
         &afloat(DVec3::ZERO, DVec3::ZERO),
-        &FlatWater::default(),
         &Wind::default(),
         &HullForceParams::default(),
     );
@@ -75,12 +82,9 @@ fn drag_opposes_forward_motion_and_grows_with_speed() {
     let mesh = boat();
     let mut last = 0.0;
     for speed in [1.0, 4.0, 10.0, 20.0] {
-        let f = HullForces::new().compute(
+        let f = calm(
             &mesh,
-            COG,
-            8.0,
             &afloat(DVec3::new(speed, 0.0, 0.0), DVec3::ZERO),
-            &FlatWater::default(),
             &Wind::default(),
             &HullForceParams::default(),
         );
@@ -97,12 +101,9 @@ fn the_wind_pushes_a_drifting_hull_downwind() {
         speed: 15.0,
         direction: 1.2,
     };
-    let f = HullForces::new().compute(
+    let f = calm(
         &mesh,
-        COG,
-        8.0,
         &afloat(DVec3::ZERO, DVec3::ZERO),
-        &FlatWater::default(),
         &wind,
         &HullForceParams::default(),
     );
@@ -122,21 +123,10 @@ fn the_wind_pushes_a_drifting_hull_downwind() {
         aero: AeroForm::Paper,
         ..Default::default()
     };
-    let f = HullForces::new().compute(
+    let f = calm(&mesh, &afloat(DVec3::ZERO, DVec3::ZERO), &wind, &paper);
+    let sound = calm(
         &mesh,
-        COG,
-        8.0,
         &afloat(DVec3::ZERO, DVec3::ZERO),
-        &FlatWater::default(),
-        &wind,
-        &paper,
-    );
-    let sound = HullForces::new().compute(
-        &mesh,
-        COG,
-        8.0,
-        &afloat(DVec3::ZERO, DVec3::ZERO),
-        &FlatWater::default(),
         &wind,
         &HullForceParams::default(),
     );
@@ -155,15 +145,7 @@ fn the_wind_driven_current_drags_a_hull_at_rest() {
         friction: FrictionForm::Tangential,
         ..Default::default()
     };
-    let f = HullForces::new().compute(
-        &mesh,
-        COG,
-        8.0,
-        &afloat(DVec3::ZERO, DVec3::ZERO),
-        &FlatWater::default(),
-        &wind,
-        &params,
-    );
+    let f = calm(&mesh, &afloat(DVec3::ZERO, DVec3::ZERO), &wind, &params);
     assert!(f.friction.force.x > 0.0 && f.pressure_drag.force.x > 0.0);
 }
 

@@ -7,41 +7,29 @@
 
 use std::path::Path;
 
-use aeolus_sim::world::{ControllerSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, World};
+use aeolus_sim::world::{ControllerSpec, ScenarioSpec, StartPose, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vessel = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "motorboat".into());
-    let spec = ScenarioSpec {
-        seed: 0,
-        dt: 0.02,
-        duration: 60.0,
-        sea: SeaSpec::default(),
-        hull_forces: aeolus_hull::HullForceParams {
-            suction_factor: std::env::var("SUCTION")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(0.0),
-            drag_scale: std::env::var("DRAG_SCALE")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(1.0),
-            ..Default::default()
+    let mut spec = ScenarioSpec::calm_trial(
+        &vessel,
+        StartPose::default(),
+        ControllerSpec::Constant {
+            thrust: 1.0,
+            yaw: 0.0,
         },
-        islands: vec![],
-        recording: Default::default(),
-        vessels: vec![VesselEntry {
-            name: vessel.clone(),
-            vessel: vessel.into(),
-            start: StartPose::default(),
-            controller: ControllerSpec::Constant {
-                thrust: 1.0,
-                yaw: 0.0,
-            },
-            waypoints: vec![],
-        }],
+        60.0,
+    );
+    let knob = |name: &str, default: f64| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
     };
+    spec.hull_forces.suction_factor = knob("SUCTION", spec.hull_forces.suction_factor);
+    spec.hull_forces.drag_scale = knob("DRAG_SCALE", spec.hull_forces.drag_scale);
     let mut world = World::new(&spec, Path::new("."))?;
     println!("t_s speed_m_s keel_z_m trim_rad drag_N friction_N air_N");
     for i in 1..=3000 {

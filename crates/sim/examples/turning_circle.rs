@@ -5,31 +5,21 @@
 
 use std::path::Path;
 
-use aeolus_sim::world::{ControllerSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, World};
+use aeolus_sim::world::{ControllerSpec, ScenarioSpec, StartPose, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vessel = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "motorboat".into());
-    let spec = ScenarioSpec {
-        seed: 0,
-        dt: 0.02,
-        duration: 120.0,
-        sea: SeaSpec::default(),
-        hull_forces: Default::default(),
-        recording: Default::default(),
-        islands: vec![],
-        vessels: vec![VesselEntry {
-            name: vessel.clone(),
-            vessel: vessel.clone().into(),
-            start: StartPose::default(),
-            controller: ControllerSpec::Constant {
-                thrust: 1.0,
-                yaw: 1.0,
-            },
-            waypoints: vec![],
-        }],
-    };
+    let spec = ScenarioSpec::calm_trial(
+        &vessel,
+        StartPose::default(),
+        ControllerSpec::Constant {
+            thrust: 1.0,
+            yaw: 1.0,
+        },
+        120.0,
+    );
     let mut world = World::new(&spec, Path::new("."))?;
     for _ in 0..3000 {
         world.step();

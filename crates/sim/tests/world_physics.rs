@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use aeolus_sim::world::{ControllerSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, World};
+use aeolus_sim::world::{ControllerSpec, ScenarioSpec, SeaSpec, StartPose, World};
 
 fn scenario(
     vessel: &str,
@@ -13,22 +13,7 @@ fn scenario(
 ) -> ScenarioSpec {
     ScenarioSpec {
         seed: 1,
-        dt: 0.02,
-        duration,
-        sea: SeaSpec::Calm {
-            wind_speed: 0.0,
-            wind_direction_deg: 0.0,
-        },
-        hull_forces: Default::default(),
-        islands: vec![],
-        recording: Default::default(),
-        vessels: vec![VesselEntry {
-            name: vessel.into(),
-            vessel: vessel.into(),
-            start,
-            controller,
-            waypoints: vec![],
-        }],
+        ..ScenarioSpec::calm_trial(vessel, start, controller, duration)
     }
 }
 

@@ -104,6 +104,34 @@ pub struct ScenarioSpec {
     pub vessels: Vec<VesselEntry>,
 }
 
+impl ScenarioSpec {
+    /// One vessel, by built-in name or file, alone on still water with no wind: the
+    /// scenario of calm-water trials (speed, turning circle, hydrostatics). Seed 0, Δt 0.02 s.
+    pub fn calm_trial(
+        vessel: &str,
+        start: StartPose,
+        controller: ControllerSpec,
+        duration: f64,
+    ) -> Self {
+        Self {
+            seed: 0,
+            dt: default_dt(),
+            duration,
+            sea: SeaSpec::default(),
+            hull_forces: HullForceParams::default(),
+            recording: RecordingSpec::default(),
+            islands: Vec::new(),
+            vessels: vec![VesselEntry {
+                name: vessel.to_owned(),
+                vessel: vessel.into(),
+                start,
+                controller,
+                waypoints: Vec::new(),
+            }],
+        }
+    }
+}
+
 fn default_dt() -> f64 {
     0.02
 }
