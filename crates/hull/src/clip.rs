@@ -82,7 +82,8 @@ fn crossing(pa: DVec3, da: f64, pb: DVec3, db: f64) -> DVec3 {
 /// (two triangles); two corners under water the reverse; three or none, the whole triangle.
 pub fn clip(tri: &DepthTriangle) -> Clipped {
     let mut out = Clipped::default();
-    let wet = tri.depths.map(|d| d <= 0.0);
+    let d = tri.depths;
+    let wet = [d[0] <= 0.0, d[1] <= 0.0, d[2] <= 0.0];
     let count = wet.iter().filter(|&&w| w).count();
     match count {
         3 => {
@@ -99,7 +100,7 @@ pub fn clip(tri: &DepthTriangle) -> Clipped {
                 .find(|&i| wet[i] == (count == 1))
                 .expect("one corner differs");
             let (i0, i1, i2) = (lone, (lone + 1) % 3, (lone + 2) % 3);
-            let (p, d) = (tri.points, tri.depths);
+            let p = tri.points;
             let a = crossing(p[i0], d[i0], p[i1], d[i1]);
             let b = crossing(p[i0], d[i0], p[i2], d[i2]);
             let single = DepthTriangle {

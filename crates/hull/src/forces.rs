@@ -255,105 +255,191 @@ impl HullForces {
         let c_f = ittc_1957(re);
         let q = params.drag_exponent;
 
+        let flow = Flow {
+            g_world,
+            linear_velocity: state.linear_velocity,
+            angular_velocity: state.angular_velocity,
+            current,
+            wind: w_unit * wind.speed,
+            wind_unit: w_unit,
+            wind_speed: wind.speed,
+            c_d,
+            c_f,
+            q,
+            params,
+        };
         let mut out = HullWrench::default();
         for tri in &mesh.triangles {
-            let idx = tri.map(|i| i as usize);
-            let points = idx.map(|i| self.world[i]);
-            let depths = idx.map(|i| self.world[i].z - self.water[i].elevation);
+            // Plain indexing, not `array::map`: the closures of `map` were not inlined, and
+            // their results went through the stack at a width that defeats store forwarding.
+            let idx = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+            let points = [self.world[idx[0]], self.world[idx[1]], self.world[idx[2]]];
+            let depths = [
+                points[0].z - self.water[idx[0]].elevation,
+                points[1].z - self.water[idx[1]].elevation,
+                points[2].z - self.water[idx[2]].elevation,
+            ];
             let cross = (points[1] - points[0]).cross(points[2] - points[0]);
-            let n = cross.normalize_or_zero();
-            let clipped = clip(&DepthTriangle { points, depths });
-            for piece in clipped.wet() {
-                let area = piece.area();
-                let c = piece.centroid();
-                let c_h = piece.centroid_depth();
-                out.wetted_area += area;
-                // Eq. (34), applied at the centre of pressure (exact for planar facets).
-                let f_b = match params.hydrostatics {
-                    HydrostaticForm::Vertical => {
-                        DVec3::Z * (rho * area * c_h * params.gravity * n.z)
-                    }
-                    HydrostaticForm::FullPressure => n * (rho * area * c_h * params.gravity),
-                };
-                out.buoyancy += Wrench::at(f_b, piece.centre_of_pressure(), g_world);
-                // Eq. (33), relative to the water (wave orbital velocity, interpolated at C
-                // from the corners, plus the wind-driven current).
-                let water_velocity =
-                    interpolate_velocity(&self.water, idx, piece, &points) + current;
-                let v = state.linear_velocity + state.angular_velocity.cross(c - g_world)
-                    - water_velocity;
-                let v_len = v.length();
-                if v_len > 0.0 {
-                    let v_hat = v / v_len;
-                    let cos = n.dot(v_hat);
-                    // Eq. (35) with the dynamic-pressure ½: −½·ρ·A·(n·V̂)·|V|^q·C_D·n.
-                    // powf is a libm call; the default quadratic law needs none.
-                    let v_q = if q == 2.0 {
-                        v_len * v_len
-                    } else {
-                        v_len.powf(q)
-                    };
-                    let side = if cos < 0.0 {
-                        params.suction_factor
-                    } else {
-                        1.0
-                    };
-                    let f_d = n * (-0.5 * rho * area * cos * v_q * c_d * side);
-                    out.pressure_drag += Wrench::at(f_d, c, g_world);
-                    let f_f = match params.friction {
-                        FrictionForm::Tangential => {
-                            let vt = v - n * v.dot(n);
-                            vt * (-0.5 * rho * c_f * area * vt.length())
-                        }
-                        FrictionForm::Paper => {
-                            let point_v = v + water_velocity;
-                            let s_f = (1.0 - cos) * cos * c_f;
-                            (current - point_v) * (rho * area * s_f)
-                        }
-                    };
-                    out.friction += Wrench::at(f_f, c, g_world);
-                }
+            let twice_area = cross.length();
+            if twice_area == 0.0 {
+                continue;
             }
-            for piece in clipped.dry() {
-                let area = piece.area();
-                let c = piece.centroid();
-                let f_a = match params.aero {
-                    AeroForm::ApparentWind => {
-                        let point_v =
-                            state.linear_velocity + state.angular_velocity.cross(c - g_world);
-                        let va = w_unit * wind.speed - point_v;
-                        let va_len = va.length();
-                        if va_len > 0.0 {
-                            let va_hat = va / va_len;
-                            let facing = (-n.dot(va_hat)).max(0.0);
-                            va_hat
-                                * (0.5
-                                    * params.air_density
-                                    * params.air_drag_coefficient
-                                    * area
-                                    * facing
-                                    * va_len
-                                    * va_len)
-                        } else {
-                            DVec3::ZERO
-                        }
-                    }
-                    AeroForm::Paper => {
-                        w_unit
-                            * (-0.5
-                                * params.air_density
-                                * area
-                                * wind.speed
-                                * wind.speed
-                                * n.dot(w_unit))
-                    }
-                };
-                out.aero += Wrench::at(f_a, c, g_world);
+            let n = cross * twice_area.recip();
+            let wet = [depths[0] <= 0.0, depths[1] <= 0.0, depths[2] <= 0.0];
+            // The common cases, a triangle wholly under or above the water, need no clipping:
+            // their area and normal are the parent's, and the water velocity at the centroid
+            // is the mean of the corners'.
+            if wet[0] && wet[1] && wet[2] {
+                let velocity = (DVec3::from_array(self.water[idx[0]].velocity)
+                    + DVec3::from_array(self.water[idx[1]].velocity)
+                    + DVec3::from_array(self.water[idx[2]].velocity))
+                    * (1.0 / 3.0);
+                let piece = DepthTriangle { points, depths };
+                flow.wet(&mut out, &piece, 0.5 * twice_area, n, velocity);
+            } else if !(wet[0] || wet[1] || wet[2]) {
+                let piece = DepthTriangle { points, depths };
+                flow.dry(&mut out, &piece, 0.5 * twice_area, n);
+            } else {
+                let clipped = clip(&DepthTriangle { points, depths });
+                for piece in clipped.wet() {
+                    let velocity = interpolate_velocity(&self.water, idx, piece, &points);
+                    flow.wet(&mut out, piece, piece.area(), n, velocity);
+                }
+                for piece in clipped.dry() {
+                    flow.dry(&mut out, piece, piece.area(), n);
+                }
             }
         }
         out.displaced_volume = out.buoyancy.force.z / (rho * params.gravity);
         out.total = out.buoyancy + out.pressure_drag + out.friction + out.aero;
         out
+    }
+}
+
+/// What every piece of one hull shares in a step: the body's motion, the flow and the
+/// coefficients (eq. 35-37 and 40 evaluated once per vessel).
+struct Flow<'a> {
+    g_world: DVec3,
+    linear_velocity: DVec3,
+    angular_velocity: DVec3,
+    current: DVec3,
+    wind: DVec3,
+    wind_unit: DVec3,
+    wind_speed: f64,
+    c_d: f64,
+    c_f: f64,
+    q: f64,
+    params: &'a HullForceParams,
+}
+
+impl Flow<'_> {
+    /// Adds the forces on a submerged piece of area `area` and normal `n` (its parent's),
+    /// where the water moves at `water_velocity` (orbital, without the current).
+    #[inline(always)]
+    fn wet(
+        &self,
+        out: &mut HullWrench,
+        piece: &DepthTriangle,
+        area: f64,
+        n: DVec3,
+        water_velocity: DVec3,
+    ) {
+        let params = self.params;
+        let rho = params.water_density;
+        let c = piece.centroid();
+        let c_h = piece.centroid_depth();
+        out.wetted_area += area;
+        // Eq. (34), applied at the centre of pressure (exact for planar facets).
+        let f_b = match params.hydrostatics {
+            HydrostaticForm::Vertical => DVec3::Z * (rho * area * c_h * params.gravity * n.z),
+            HydrostaticForm::FullPressure => n * (rho * area * c_h * params.gravity),
+        };
+        out.buoyancy += Wrench::at(f_b, piece.centre_of_pressure(), self.g_world);
+        // Eq. (33), relative to the water (wave orbital velocity plus the wind-driven
+        // current).
+        let water_velocity = water_velocity + self.current;
+        let r = c - self.g_world;
+        let v = self.linear_velocity + self.angular_velocity.cross(r) - water_velocity;
+        let v_len = v.length();
+        if v_len > 0.0 {
+            let normal_speed = n.dot(v);
+            // Eq. (35) with the dynamic-pressure ½: −½·ρ·A·(n·V̂)·|V|^q·C_D·n, written
+            // (n·V)·|V|^(q−1) to spare a division. powf is a libm call; the default
+            // quadratic law needs none.
+            let v_q1 = if self.q == 2.0 {
+                v_len
+            } else {
+                v_len.powf(self.q - 1.0)
+            };
+            let side = if normal_speed < 0.0 {
+                params.suction_factor
+            } else {
+                1.0
+            };
+            let f_d = n * (-0.5 * rho * area * normal_speed * v_q1 * self.c_d * side);
+            out.pressure_drag += Wrench {
+                force: f_d,
+                torque: r.cross(f_d),
+            };
+            let f_f = match params.friction {
+                FrictionForm::Tangential => {
+                    let vt = v - n * v.dot(n);
+                    vt * (-0.5 * rho * self.c_f * area * vt.length())
+                }
+                FrictionForm::Paper => {
+                    let point_v = v + water_velocity;
+                    let cos = normal_speed / v_len;
+                    let s_f = (1.0 - cos) * cos * self.c_f;
+                    (self.current - point_v) * (rho * area * s_f)
+                }
+            };
+            out.friction += Wrench {
+                force: f_f,
+                torque: r.cross(f_f),
+            };
+        }
+    }
+
+    /// Adds the aerodynamic force on an emerged piece of area `area` and normal `n`.
+    #[inline(always)]
+    fn dry(&self, out: &mut HullWrench, piece: &DepthTriangle, area: f64, n: DVec3) {
+        let params = self.params;
+        let c = piece.centroid();
+        let r = c - self.g_world;
+        let f_a = match params.aero {
+            AeroForm::ApparentWind => {
+                let point_v = self.linear_velocity + self.angular_velocity.cross(r);
+                let va = self.wind - point_v;
+                let va_len = va.length();
+                if va_len > 0.0 {
+                    let va_hat = va / va_len;
+                    let facing = (-n.dot(va_hat)).max(0.0);
+                    va_hat
+                        * (0.5
+                            * params.air_density
+                            * params.air_drag_coefficient
+                            * area
+                            * facing
+                            * va_len
+                            * va_len)
+                } else {
+                    DVec3::ZERO
+                }
+            }
+            AeroForm::Paper => {
+                self.wind_unit
+                    * (-0.5
+                        * params.air_density
+                        * area
+                        * self.wind_speed
+                        * self.wind_speed
+                        * n.dot(self.wind_unit))
+            }
+        };
+        out.aero += Wrench {
+            force: f_a,
+            torque: r.cross(f_a),
+        };
     }
 }
 
@@ -365,7 +451,11 @@ fn interpolate_velocity(
     piece: &DepthTriangle,
     parent: &[DVec3; 3],
 ) -> DVec3 {
-    let v = idx.map(|i| DVec3::from_array(water[i].velocity));
+    let v = [
+        DVec3::from_array(water[idx[0]].velocity),
+        DVec3::from_array(water[idx[1]].velocity),
+        DVec3::from_array(water[idx[2]].velocity),
+    ];
     if v[0] == v[1] && v[1] == v[2] {
         return v[0];
     }

@@ -50,7 +50,33 @@ pub struct CascadeField {
     /// The packed field buffers, indexed by [`FieldPair`]; velocity buffers are empty when the
     /// ocean does not synthesise velocity.
     pub pairs: [Vec<Complex32>; 6],
+    /// The same fields interleaved node by node (same x-major layout), for the surface
+    /// queries: one interpolation reads every field of a corner from one or two cache lines,
+    /// where the separate buffers would cost two lines per field.
+    pub nodes: Vec<QueryNode>,
 }
+
+/// Every field of one grid node, as the surface queries read them.
+///
+/// Lanes: λD_x, λD_y, h, ∂(λD_x)/∂y, ∂h/∂x, ∂h/∂y, ∂(λD_x)/∂x, ∂(λD_y)/∂y, v_x, v_y, v_z and
+/// the unused imaginary part of the v_z buffer — the [`FieldPair`]s in order (the `LANE_*`
+/// constants name them). Velocities are zero when not synthesised.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(16))]
+pub struct QueryNode(pub [f32; 12]);
+
+/// Lane of λD_x in a [`QueryNode`] (λD_y follows).
+pub const LANE_DISPLACEMENT: usize = 0;
+/// Lane of h.
+pub const LANE_HEIGHT: usize = 2;
+/// Lane of ∂(λD_x)/∂y.
+pub const LANE_SHEAR: usize = 3;
+/// Lane of ∂h/∂x (∂h/∂y follows).
+pub const LANE_SLOPE: usize = 4;
+/// Lane of ∂(λD_x)/∂x (∂(λD_y)/∂y follows).
+pub const LANE_STRETCH: usize = 6;
+/// Lane of v_x (v_y, v_z follow).
+pub const LANE_VELOCITY: usize = 8;
 
 impl CascadeField {
     pub(crate) fn new(patch_size: f64, n: usize, velocity: bool) -> Self {
@@ -73,6 +99,28 @@ impl CascadeField {
                 buffer(velocity),
                 buffer(velocity),
             ],
+            nodes: vec![QueryNode::default(); n * n],
+        }
+    }
+
+    /// Rebuilds [`CascadeField::nodes`] from the pair buffers (after a synthesis). The lanes
+    /// are the pairs in [`FieldPair`] order, real then imaginary part; empty (velocity)
+    /// buffers leave their zero lanes alone.
+    pub fn interleave(&mut self) {
+        let [d, hs, slope, stretch, vxy, vz] = &self.pairs;
+        let geometry = d.iter().zip(hs).zip(slope).zip(stretch);
+        if vxy.is_empty() || vz.is_empty() {
+            for (node, (((d, hs), sl), st)) in self.nodes.iter_mut().zip(geometry) {
+                node.0[..8]
+                    .copy_from_slice(&[d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im]);
+            }
+            return;
+        }
+        let all = geometry.zip(vxy).zip(vz);
+        for (node, (((((d, hs), sl), st), v), w)) in self.nodes.iter_mut().zip(all) {
+            node.0 = [
+                d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im, v.re, v.im, w.re, w.im,
+            ];
         }
     }
 

@@ -38,6 +38,7 @@
 
 #![warn(missing_docs)]
 
+mod ahead;
 pub mod cascade;
 mod dispersion;
 mod error;
@@ -50,10 +51,14 @@ pub mod spreading;
 mod surface;
 mod synthesis;
 
+pub use ahead::Ahead;
 pub use cascade::{CascadeBand, cascade_bands};
 pub use dispersion::Dispersion;
 pub use error::OceanError;
-pub use field::{CascadeField, FieldPair, OceanField};
+pub use field::{
+    CascadeField, FieldPair, LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SHEAR, LANE_SLOPE, LANE_STRETCH,
+    LANE_VELOCITY, OceanField, QueryNode,
+};
 pub use ocean::Ocean;
 pub use ocean_spectrum::{CascadeSpectrum, OceanSpectrum, WaveMode};
 pub use params::{OceanParams, SpectrumKind};

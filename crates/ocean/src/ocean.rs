@@ -14,6 +14,9 @@ pub struct Ocean {
     pub engine: CpuSynthesis,
     /// The fields at `field.time`.
     pub field: OceanField,
+    /// The simulation time queries answer for, s: `field.time`, or later when
+    /// [`Ocean::advance`] holds the fields between syntheses.
+    pub now: f64,
 }
 
 impl Ocean {
@@ -31,12 +34,30 @@ impl Ocean {
             spectrum,
             engine,
             field,
+            now: 0.0,
         }
     }
 
     /// Synthesises the sea at simulation time `t`, s.
     pub fn update(&mut self, t: f64) {
         self.engine.synthesize(&self.spectrum, t, &mut self.field);
+        self.now = t;
+    }
+
+    /// Moves the ocean to simulation time `t`, s, as a simulator steps it: synthesises when
+    /// [`OceanParams::update_interval`] has passed since the last synthesis (or `t` is
+    /// earlier than it), and otherwise lets the queries extrapolate the last fields to `t`
+    /// (see [`OceanField::ahead`]). Returns whether it synthesised.
+    pub fn advance(&mut self, t: f64) -> bool {
+        let since = t - self.field.time;
+        // Steps accumulate Δt in floating point: a whisker below the interval counts.
+        let due = since < 0.0 || since >= self.spectrum.params.update_interval - 1e-9;
+        if due {
+            self.update(t);
+        } else {
+            self.now = t;
+        }
+        due
     }
 
     /// The parameters of the sea.
@@ -52,10 +73,16 @@ impl Ocean {
 
 impl WaterSurface for Ocean {
     fn sample(&self, x: f64, y: f64) -> SurfaceSample {
-        self.field.sample(x, y)
+        self.field.ahead(self.now - self.field.time).sample(x, y)
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
-        self.field.elevation(x, y)
+        self.field.ahead(self.now - self.field.time).elevation(x, y)
+    }
+
+    fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
+        self.field
+            .ahead(self.now - self.field.time)
+            .samples(points, out);
     }
 }

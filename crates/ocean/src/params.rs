@@ -72,6 +72,14 @@ pub struct OceanParams {
     pub water_density: f64,
     /// Surface tension σ of eq. (2), N/m. Default 0.074; allowed [0, 1].
     pub surface_tension: f64,
+    /// Simulation time between two spectral syntheses when a simulator advances the ocean
+    /// with [`crate::Ocean::advance`], s. In between, queries extrapolate the surface to the
+    /// query time with the particle velocity (see [`crate::OceanField::ahead`]): an
+    /// elevation error of about ½·(ωτ)²·a for a wave of amplitude a and frequency ω, τ the
+    /// time since the synthesis (under 1.5 % of the amplitude at the peak of the default sea
+    /// with 0.1 s), while the velocity is held. 0 synthesises at every step. Default 0.1;
+    /// allowed [0, 1].
+    pub update_interval: f64,
 }
 
 impl Default for OceanParams {
@@ -91,6 +99,7 @@ impl Default for OceanParams {
             gravity: 9.81,
             water_density: 1025.0,
             surface_tension: 0.074,
+            update_interval: 0.1,
         }
     }
 }
@@ -147,6 +156,14 @@ impl OceanParams {
             1.0,
             false,
             "N/m",
+        )?;
+        check_range(
+            "update_interval",
+            self.update_interval,
+            0.0,
+            1.0,
+            false,
+            "s",
         )?;
         if !self.grid.is_power_of_two() || !(16..=2048).contains(&self.grid) {
             return Err(OceanError::invalid(

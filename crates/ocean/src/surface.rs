@@ -2,7 +2,10 @@
 
 use rustfft::num_complex::Complex32;
 
-use crate::{CascadeField, FieldPair, OceanField};
+use crate::field::{
+    LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SHEAR, LANE_SLOPE, LANE_STRETCH, LANE_VELOCITY,
+};
+use crate::{CascadeField, FieldPair, OceanField, QueryNode};
 
 /// The water surface at one horizontal world point.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -103,24 +106,34 @@ impl Stencil {
 
     #[inline(always)]
     fn sample(&self, buffer: &[Complex32]) -> Complex32 {
-        let [a, b, c, d] = self.corners.map(|i| buffer[i]);
+        let [i, j, k, l] = self.corners;
+        let (a, b, c, d) = (buffer[i], buffer[j], buffer[k], buffer[l]);
         let bottom = a + (b - a) * self.tx;
         let top = c + (d - c) * self.tx;
         bottom + (top - bottom) * self.ty
     }
 
-    /// The bilinear value and its exact derivatives along x and y (per metre).
+    /// Adds the bilinear value of every lane of `nodes` to `value`, and its exact
+    /// derivatives along x and y (per metre) to `ddx` and `ddy`.
     #[inline(always)]
-    fn sample_with_gradient(&self, buffer: &[Complex32]) -> [Complex32; 3] {
-        let [a, b, c, d] = self.corners.map(|i| buffer[i]);
-        let bottom = a + (b - a) * self.tx;
-        let top = c + (d - c) * self.tx;
-        let value = bottom + (top - bottom) * self.ty;
-        let ddx = ((b - a) + ((d - c) - (b - a)) * self.ty) * self.scale;
-        let ddy = (top - bottom) * self.scale;
-        [value, ddx, ddy]
+    fn accumulate(&self, nodes: &[QueryNode], value: &mut Lanes, ddx: &mut Lanes, ddy: &mut Lanes) {
+        // Indexed, not `array::map`, whose closure was left out of line.
+        let [i, j, k, l] = self.corners;
+        let (a, b, c, d) = (&nodes[i].0, &nodes[j].0, &nodes[k].0, &nodes[l].0);
+        let (tx, ty, s) = (self.tx, self.ty, self.scale);
+        for k in 0..LANES {
+            let bottom = a[k] + (b[k] - a[k]) * tx;
+            let top = c[k] + (d[k] - c[k]) * tx;
+            value[k] += bottom + (top - bottom) * ty;
+            ddx[k] += ((b[k] - a[k]) + ((d[k] - c[k]) - (b[k] - a[k])) * ty) * s;
+            ddy[k] += (top - bottom) * s;
+        }
     }
 }
+
+/// Number of lanes of a [`QueryNode`].
+const LANES: usize = 12;
+type Lanes = [f32; LANES];
 
 /// ⌊x⌋ by truncation and a correction: `f64::floor` is a libm call on baseline x86-64
 /// (no SSE4.1), which would dominate a query.
@@ -137,31 +150,35 @@ fn floor_i64(x: f64) -> i64 {
 /// (J > 0): two or three steps reach [`INVERSION_TOLERANCE`] on any sea that does not break.
 pub const MAX_INVERSION_ITERATIONS: usize = 8;
 
-/// Step below which the displacement inversion stops, m. The horizontal error it leaves is
-/// second order in this step; the elevation error, that times the slope.
-pub const INVERSION_TOLERANCE: f64 = 1e-4;
+/// Step below which the displacement inversion stops, m. The fields are then moved by
+/// this last step to first order, so the error left is second order in it (below 1e-6 m
+/// on the default sea).
+pub const INVERSION_TOLERANCE: f64 = 1e-3;
 
-/// The surface geometry summed over cascades at one undisplaced point x0.
-#[derive(Clone, Copy, Debug, Default)]
+/// Every field summed over the cascades at one undisplaced point x0 (lanes of
+/// [`QueryNode`]), with its derivatives along x0 and y0.
+#[derive(Clone, Copy, Debug)]
 struct Local {
-    /// ∂(λD_x)/∂x, ∂(λD_y)/∂y, ∂(λD_x)/∂y (spectral).
-    dxx: f64,
-    dyy: f64,
-    dxy: f64,
-    /// h, m, and ∂h/∂x, ∂h/∂y (spectral).
-    h: f64,
-    hx: f64,
-    hy: f64,
-}
-
-impl Local {
-    /// Jacobian of x0 ↦ x0 + λ·D(x0): the vertical component of the normal.
-    fn jacobian(&self) -> f64 {
-        (1.0 + self.dxx) * (1.0 + self.dyy) - self.dxy * self.dxy
-    }
+    value: Lanes,
+    ddx: Lanes,
+    ddy: Lanes,
 }
 
 impl OceanField {
+    /// Every field and its gradient at the undisplaced point x0: one stencil per cascade.
+    #[inline]
+    fn local_at(&self, x0: f64, y0: f64) -> Local {
+        let mut l = Local {
+            value: [0.0; LANES],
+            ddx: [0.0; LANES],
+            ddy: [0.0; LANES],
+        };
+        for c in &self.cascades {
+            Stencil::new(c, x0, y0).accumulate(&c.nodes, &mut l.value, &mut l.ddx, &mut l.ddy);
+        }
+        l
+    }
+
     /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
     pub fn displacement_at(&self, x0: f64, y0: f64) -> [f64; 2] {
         let mut d = [0.0f64; 2];
@@ -173,53 +190,30 @@ impl OceanField {
         d
     }
 
-    /// Displacement and its bilinear Jacobian at x0: (D, [[∂Dx/∂x, ∂Dx/∂y], [∂Dy/∂x, ∂Dy/∂y]]).
-    #[inline]
-    fn displacement_and_jacobian(&self, x0: f64, y0: f64) -> ([f64; 2], [[f64; 2]; 2]) {
-        let (mut d, mut j) = ([0.0f64; 2], [[0.0f64; 2]; 2]);
-        for c in &self.cascades {
-            let [v, dx, dy] =
-                Stencil::new(c, x0, y0).sample_with_gradient(c.pair(FieldPair::Displacement));
-            d[0] += v.re as f64;
-            d[1] += v.im as f64;
-            j[0][0] += dx.re as f64;
-            j[0][1] += dy.re as f64;
-            j[1][0] += dx.im as f64;
-            j[1][1] += dy.im as f64;
-        }
-        (d, j)
-    }
-
-    /// Height, slopes and displacement derivatives at x0 — one stencil per cascade.
-    #[inline]
-    fn local_at(&self, x0: f64, y0: f64, full: bool) -> Local {
-        let mut l = Local::default();
-        for c in &self.cascades {
-            let st = Stencil::new(c, x0, y0);
-            let hs = st.sample(c.pair(FieldPair::HeightShear));
-            l.h += hs.re as f64;
-            if full {
-                let stretch = st.sample(c.pair(FieldPair::Stretch));
-                let slope = st.sample(c.pair(FieldPair::Slope));
-                l.dxy += hs.im as f64;
-                l.dxx += stretch.re as f64;
-                l.dyy += stretch.im as f64;
-                l.hx += slope.re as f64;
-                l.hy += slope.im as f64;
-            }
-        }
-        l
-    }
-
     /// The undisplaced point x0 whose displaced position x0 + λ·D(x0) is the world point
     /// (x, y), by Newton's method (see [`MAX_INVERSION_ITERATIONS`]).
     pub fn lagrangian_origin(&self, x: f64, y: f64) -> [f64; 2] {
-        let mut x0 = [x, y];
-        for _ in 0..MAX_INVERSION_ITERATIONS {
-            let (d, j) = self.displacement_and_jacobian(x0[0], x0[1]);
+        self.invert(x, y).0
+    }
+
+    /// The Lagrangian origin x0 of (x, y) and every field there. Each Newton step reads all
+    /// the fields (they share the corners' cache lines), so the fields at the converged x0
+    /// come from the last iterate's values and gradients, moved by the last step (below
+    /// [`INVERSION_TOLERANCE`]) to first order: no further read.
+    fn invert(&self, x: f64, y: f64) -> ([f64; 2], Lanes) {
+        self.invert_from(x, y, [x, y])
+    }
+
+    /// [`OceanField::invert`] from the first guess `x0`.
+    fn invert_from(&self, x: f64, y: f64, mut x0: [f64; 2]) -> ([f64; 2], Lanes) {
+        let (dx, dy) = (LANE_DISPLACEMENT, LANE_DISPLACEMENT + 1);
+        for iteration in 0..MAX_INVERSION_ITERATIONS {
+            let l = self.local_at(x0[0], x0[1]);
+            let d = [l.value[dx] as f64, l.value[dy] as f64];
             // Residual r = x0 + D − p; solve (I + ∇D)·Δ = −r.
             let r = [x0[0] + d[0] - x, x0[1] + d[1] - y];
-            let (a, b, c, e) = (1.0 + j[0][0], j[0][1], j[1][0], 1.0 + j[1][1]);
+            let (a, b) = (1.0 + l.ddx[dx] as f64, l.ddy[dx] as f64);
+            let (c, e) = (l.ddx[dy] as f64, 1.0 + l.ddy[dy] as f64);
             let det = a * e - b * c;
             let step = if det > 0.05 {
                 [-(e * r[0] - b * r[1]) / det, -(a * r[1] - c * r[0]) / det]
@@ -228,62 +222,116 @@ impl OceanField {
                 [-r[0], -r[1]]
             };
             x0 = [x0[0] + step[0], x0[1] + step[1]];
-            if step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE {
-                break;
+            let converged =
+                step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE;
+            if converged || iteration + 1 == MAX_INVERSION_ITERATIONS {
+                let (sx, sy) = (step[0] as f32, step[1] as f32);
+                let mut fields = l.value;
+                for ((f, gx), gy) in fields.iter_mut().zip(&l.ddx).zip(&l.ddy) {
+                    *f += gx * sx + gy * sy;
+                }
+                return (x0, fields);
             }
         }
-        x0
+        unreachable!("the last iteration returns")
     }
 }
 
 impl WaterSurface for OceanField {
     fn sample(&self, x: f64, y: f64) -> SurfaceSample {
-        self.sample_at_origin(self.lagrangian_origin(x, y))
+        self.sample_ahead(x, y, 0.0)
+    }
+
+    fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
+        self.samples_ahead(points, 0.0, out);
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
-        let x0 = self.lagrangian_origin(x, y);
-        self.local_at(x0[0], x0[1], false).h
+        self.invert(x, y).1[LANE_HEIGHT] as f64
     }
 }
 
 impl OceanField {
-    /// The surface sample above the undisplaced point x0.
-    fn sample_at_origin(&self, x0: [f64; 2]) -> SurfaceSample {
-        let l = self.local_at(x0[0], x0[1], true);
-        let mut velocity = [0.0f64; 3];
-        if self.has_velocity {
-            for c in &self.cascades {
-                let st = Stencil::new(c, x0[0], x0[1]);
-                let vxy = st.sample(c.pair(FieldPair::VelocityXy));
-                let vz = st.sample(c.pair(FieldPair::VelocityZ));
-                velocity[0] += vxy.re as f64;
-                velocity[1] += vxy.im as f64;
-                velocity[2] += vz.re as f64;
-            }
+    /// The surface sample above the world point (x, y), its elevation extrapolated `lead`
+    /// seconds past the field's time (see [`OceanField::ahead`]).
+    pub(crate) fn sample_ahead(&self, x: f64, y: f64, lead: f64) -> SurfaceSample {
+        surface_sample(self.invert(x, y).1, lead)
+    }
+
+    /// [`OceanField::sample_ahead`] at many points. Each inversion starts from the previous
+    /// point's displacement: the points of a hull come in mesh order, neighbours a fraction
+    /// of a wavelength apart, so the guess is already close and Newton's method saves about
+    /// one step. The result is the same to within [`INVERSION_TOLERANCE`] (to second order).
+    pub(crate) fn samples_ahead(
+        &self,
+        points: &[[f64; 2]],
+        lead: f64,
+        out: &mut Vec<SurfaceSample>,
+    ) {
+        out.clear();
+        out.reserve(points.len());
+        let mut shift = [0.0f64; 2];
+        for &[x, y] in points {
+            let (x0, fields) = self.invert_from(x, y, [x + shift[0], y + shift[1]]);
+            shift = [x0[0] - x, x0[1] - y];
+            out.push(surface_sample(fields, lead));
         }
-        // The surface is P(x0) = (x0 + λD(x0), h(x0)); its normal is ∂P/∂x0 × ∂P/∂y0 with
-        // tangents (1 + D_xx, D_xy, h_x) and (D_xy, 1 + D_yy, h_y). The vertical component
-        // of that product is the Jacobian.
-        let jacobian = l.jacobian();
-        let normal = [
-            l.dxy * l.hy - l.hx * (1.0 + l.dyy),
-            l.dxy * l.hx - l.hy * (1.0 + l.dxx),
-            jacobian,
-        ];
-        let len = (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
-        // A folded surface (J ≤ 0) still gets an upward normal: its orientation, not its sign.
-        let sign = if normal[2] < 0.0 { -1.0 } else { 1.0 };
-        let normal = if len > 0.0 {
-            normal.map(|v| sign * v / len)
+    }
+}
+
+/// The surface sample from every field at the Lagrangian origin, the elevation extrapolated
+/// `lead` seconds ahead.
+#[inline]
+fn surface_sample(fields: Lanes, lead: f64) -> SurfaceSample {
+    let mut f = [0.0f64; LANES];
+    for (f, &v) in f.iter_mut().zip(&fields) {
+        *f = f64::from(v);
+    }
+    let (h, dxy) = (f[LANE_HEIGHT], f[LANE_SHEAR]);
+    let (hx, hy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1]);
+    let (dxx, dyy) = (f[LANE_STRETCH], f[LANE_STRETCH + 1]);
+    let velocity = [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]];
+    // The surface is P(x0) = (x0 + λD(x0), h(x0)); its normal is ∂P/∂x0 × ∂P/∂y0 with
+    // tangents (1 + D_xx, D_xy, h_x) and (D_xy, 1 + D_yy, h_y). The vertical component
+    // of that product is the Jacobian.
+    let jacobian = (1.0 + dxx) * (1.0 + dyy) - dxy * dxy;
+    let normal = [
+        dxy * hy - hx * (1.0 + dyy),
+        dxy * hx - hy * (1.0 + dxx),
+        jacobian,
+    ];
+    let len = (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
+    // A folded surface (J ≤ 0) still gets an upward normal: its orientation, not its sign.
+    let sign = if normal[2] < 0.0 { -1.0 } else { 1.0 };
+    let normal = if len > 0.0 {
+        normal.map(|v| sign * v / len)
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    // Each surface particle moves on at its velocity V for `lead` seconds:
+    // P(x0, t + τ) = P(x0, t) + τ·V(x0). The particle that arrives over the query point
+    // started at x0 + δ with (I + ∇D)·δ = −τ·v_h, so the elevation there is
+    // h + τ·(v_z − ∇h·(I + ∇D)⁻¹·v_h) to first order in τ — the kinematic free-surface
+    // condition ∂η/∂t = v_z − v_h·∇η in Lagrangian coordinates. Where the surface
+    // nearly folds (J → 0) the inverse is unbounded; there the shift is v_h itself.
+    let elevation = if lead == 0.0 {
+        h
+    } else {
+        let [vx, vy, vz] = velocity;
+        let (wx, wy) = if jacobian > 0.1 {
+            (
+                ((1.0 + dyy) * vx - dxy * vy) / jacobian,
+                ((1.0 + dxx) * vy - dxy * vx) / jacobian,
+            )
         } else {
-            [0.0, 0.0, 1.0]
+            (vx, vy)
         };
-        SurfaceSample {
-            elevation: l.h,
-            normal,
-            velocity,
-            jacobian,
-        }
+        h + lead * (vz - wx * hx - wy * hy)
+    };
+    SurfaceSample {
+        elevation,
+        normal,
+        velocity,
+        jacobian,
     }
 }

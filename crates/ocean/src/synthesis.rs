@@ -196,6 +196,7 @@ fn synthesize_cascade(
         // Columns: along k_y for every x, giving the field at (x, y), x-major.
         fft.process_with_scratch(dst, &mut scratch.fft);
     }
+    out.interleave();
 }
 
 /// h̃ = h0·e^{−iωt} + conj(h0(−k))·e^{iωt} (waves travel toward +k) and

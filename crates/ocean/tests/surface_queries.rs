@@ -111,9 +111,16 @@ fn batched_queries_equal_single_queries() {
     ocean.elevations(&pts, &mut heights);
     ocean.samples(&pts, &mut samples);
     assert_eq!(heights.len(), pts.len());
+    // A batch starts each inversion from its predecessor's, a single query from the point
+    // itself: both converge to the same origin, to well within the inversion tolerance.
     for ((p, h), s) in pts.iter().zip(&heights).zip(&samples) {
         assert_eq!(*h, ocean.elevation(p[0], p[1]));
-        assert_eq!(s.elevation, *h);
+        let single = ocean.sample(p[0], p[1]);
+        assert!((s.elevation - *h).abs() < 1e-5, "{} vs {h}", s.elevation);
+        for k in 0..3 {
+            assert!((s.velocity[k] - single.velocity[k]).abs() < 1e-5);
+            assert!((s.normal[k] - single.normal[k]).abs() < 1e-5);
+        }
     }
 }
 

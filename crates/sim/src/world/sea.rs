@@ -37,15 +37,20 @@ impl Sea {
                     speed: params.wind_speed,
                     direction: params.wind_direction(),
                 };
-                (Sea::Waves(Box::new(Ocean::new(&params)?)), wind)
+                let mut ocean = Ocean::new(&params)?;
+                // Cascades are synthesised in parallel on the world's rayon pool; the result is
+                // bit-identical whatever the thread count (tested in aeolus-ocean).
+                ocean.engine.parallel = true;
+                (Sea::Waves(Box::new(ocean)), wind)
             }
         })
     }
 
-    /// Advances the sea to time `t`, s.
+    /// Advances the sea to time `t`, s: a new synthesis every
+    /// [`aeolus_ocean::OceanParams::update_interval`], extrapolated in between.
     pub fn update(&mut self, t: f64) {
         if let Sea::Waves(ocean) = self {
-            ocean.update(t);
+            ocean.advance(t);
         }
     }
 }
@@ -62,6 +67,13 @@ impl WaterSurface for Sea {
         match self {
             Sea::Calm(w) => w.elevation(x, y),
             Sea::Waves(o) => o.elevation(x, y),
+        }
+    }
+
+    fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
+        match self {
+            Sea::Calm(w) => w.samples(points, out),
+            Sea::Waves(o) => o.samples(points, out),
         }
     }
 }
