@@ -101,14 +101,20 @@ pub struct HullForceParams {
     /// quadratic drag. The paper uses q = 1 and no ½, a linear damping in which C_D carries
     /// units of m/s; q = 1 with `drag_scale` = 2 reproduces it.
     pub drag_exponent: f64,
-    /// Multiplier on C_D (a tuning knob for a hull's resistance). Default 1.
+    /// Multiplier on C_D. Default 2: eq. (35) as printed has no dynamic-pressure ½
+    /// (F = −ρ·A·C_D·…), so 2 on the ½·ρ form keeps the paper's magnitude. It also makes up
+    /// for Morrison's sphere curve, whose drag crisis puts C_D near 0.25 at a hull's
+    /// Re ≈ 10⁸, where sharp-edged hull sections in cross-flow have C_D ≈ 1. With 2 the
+    /// 300 HP motorboat reaches 24.0 m/s in calm water (the paper's U_max: 25 m/s) and turns
+    /// a 20 m circle at full steering; with 1 it reaches 22.0 m/s and its turn is 63 m wide
+    /// (`examples/speed_trial.rs`, `examples/turning_circle.rs`).
     pub drag_scale: f64,
     /// Fraction of eq. (35)'s pull kept on faces turned away from the flow (n·V̂ < 0).
     /// The paper keeps all of it (1). Behind a transom or a chine the flow separates (and at
     /// speed ventilates), so the pressure there stays near ambient: the measured C_D(Re)
     /// already holds the whole body's drag, and applying it again as suction on the lee
-    /// faces double-counts it. With 1 the 300 HP motorboat tops out at 12.7 m/s in calm
-    /// water; with 0 at 22 m/s, against the paper's U_max = 25 m/s. Default 0.
+    /// faces double-counts it. With 1 the 300 HP motorboat tops out at 9.5 m/s in
+    /// calm water; with 0 at 24.0 m/s, against the paper's U_max = 25 m/s. Default 0.
     pub suction_factor: f64,
     /// Form of the friction force. Default `tangential`.
     pub friction: FrictionForm,
@@ -131,7 +137,7 @@ impl Default for HullForceParams {
             hydrostatics: HydrostaticForm::Vertical,
             drag_curve: DragCurve::MorrisonSphere,
             drag_exponent: 2.0,
-            drag_scale: 1.0,
+            drag_scale: 2.0,
             suction_factor: 0.0,
             friction: FrictionForm::Tangential,
             current_factor: 0.03,

@@ -25,14 +25,18 @@ pub struct BuiltinVessel {
 }
 
 /// A thruster; `bollard_pull` in N (about 4.4 kgf per HP for the motorboat's high-pitch
-/// outboard, 10-15 kgf per kW for the displacement vessels' larger, slower propellers).
+/// outboard, 10-15 kgf per kW for the displacement vessels' larger, slower propellers);
+/// `foil_area` in m² (see [`rudder_area`]).
 fn thruster(
     position: [f64; 3],
     power: f64,
     bollard_pull: f64,
     max_steering_deg: f64,
+    foil_area: f64,
 ) -> ThrusterSpec {
     ThrusterSpec {
+        foil_area,
+        foil_aspect_ratio: 1.5,
         position,
         power,
         efficiency: 0.75,
@@ -65,6 +69,16 @@ fn spec(
     }
 }
 
+/// Rudder area of a displacement ship of length L, beam B and draft T, m²: DNV's minimum
+/// A_R = L·T/100·(1 + 25·(B/L)²) (DNV rules for ships, Pt. 3 Ch. 14).
+fn rudder_area(l: f64, b: f64, t: f64) -> f64 {
+    l * t / 100.0 * (1.0 + 25.0 * (b / l).powi(2))
+}
+
+/// Lateral area of the 300 HP outboard's lower unit and skeg below the cavitation plate,
+/// m² (about 0.5 m deep and 0.25 m in chord).
+const OUTBOARD_LOWER_UNIT_AREA: f64 = 0.12;
+
 /// Mass that floats a Wigley hull at its design draft: ρ·4/9·L·B·T, kg.
 fn wigley_mass(l: f64, b: f64, t: f64) -> f64 {
     1025.0 * 4.0 / 9.0 * l * b * t
@@ -90,7 +104,13 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 3500.0,
                 [-0.6, 0.0, 0.55],
                 25.0,
-                vec![thruster([-4.05, 0.0, 0.05], 300.0 * HORSEPOWER, 13e3, 30.0)],
+                vec![thruster(
+                    [-4.05, 0.0, 0.05],
+                    300.0 * HORSEPOWER,
+                    13e3,
+                    30.0,
+                    OUTBOARD_LOWER_UNIT_AREA,
+                )],
             ),
         },
         BuiltinVessel {
@@ -110,7 +130,13 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(12.0, 4.0, 1.2),
                 [0.0, 0.0, 1.3],
                 6.0,
-                vec![thruster([-6.0, 0.0, 0.4], 400e3, 50e3, 35.0)],
+                vec![thruster(
+                    [-6.0, 0.0, 0.4],
+                    400e3,
+                    50e3,
+                    35.0,
+                    rudder_area(12.0, 4.0, 1.2),
+                )],
             ),
         },
         BuiltinVessel {
@@ -130,7 +156,13 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(40.0, 10.0, 2.5),
                 [0.0, 0.0, 4.0],
                 8.0,
-                vec![thruster([-20.0, 0.0, 0.8], 3e6, 350e3, 35.0)],
+                vec![thruster(
+                    [-20.0, 0.0, 0.8],
+                    3e6,
+                    350e3,
+                    35.0,
+                    rudder_area(40.0, 10.0, 2.5),
+                )],
             ),
         },
         BuiltinVessel {
@@ -150,7 +182,13 @@ pub fn builtin_vessels() -> Vec<BuiltinVessel> {
                 wigley_mass(120.0, 20.0, 7.0),
                 [0.0, 0.0, 7.5],
                 9.0,
-                vec![thruster([-60.0, 0.0, 2.5], 10e6, 1.2e6, 35.0)],
+                vec![thruster(
+                    [-60.0, 0.0, 2.5],
+                    10e6,
+                    1.2e6,
+                    35.0,
+                    rudder_area(120.0, 20.0, 7.0),
+                )],
             ),
         },
         BuiltinVessel {

@@ -65,6 +65,16 @@ pub struct ThrusterSpec {
     /// First-order time constant of the steering response, s (0: instant). Default 0.
     #[serde(default)]
     pub steering_time_constant: f64,
+    /// Lateral area A of the foil that turns with the thrust, m²: an outboard's or a
+    /// sterndrive's lower unit and skeg, or the rudder behind a propeller. It gives the
+    /// side force that holds the stern in a turn (see [`ThrusterSpec::foil_force`]); the
+    /// hull's facet forces alone leave a planing hull nearly without directional stability.
+    /// Default 0 (no foil).
+    #[serde(default)]
+    pub foil_area: f64,
+    /// Geometric aspect ratio Λ (span²/area) of the foil. Default 1.5.
+    #[serde(default = "default_foil_aspect_ratio")]
+    pub foil_aspect_ratio: f64,
 }
 
 fn default_efficiency() -> f64 {
@@ -76,6 +86,13 @@ fn default_reverse() -> f64 {
 fn default_steering() -> f64 {
     30.0
 }
+fn default_foil_aspect_ratio() -> f64 {
+    1.5
+}
+
+/// Normal-force coefficient of a flat plate broadside to the flow (low aspect ratio), the
+/// post-stall limit of [`ThrusterSpec::foil_force`] (Hoerner, *Fluid-Dynamic Drag*, 3-16).
+pub const FOIL_CROSSFLOW_DRAG: f64 = 1.2;
 
 /// The thruster's actual command after its actuator lag: the data, mutable.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -110,6 +127,8 @@ impl ThrusterSpec {
                 60.0,
             ),
             ("bollard_pull", self.bollard_pull.unwrap_or(1.0), 0.0, 1e8),
+            ("foil_area", self.foil_area, 0.0, 1e4),
+            ("foil_aspect_ratio", self.foil_aspect_ratio, 0.1, 20.0),
         ];
         for (k, v, lo, hi) in checks {
             if !(v.is_finite() && v >= lo && v <= hi) {
@@ -164,8 +183,45 @@ impl ThrusterSpec {
         } else {
             state.thrust * self.reverse_fraction * self.available_thrust(speed)
         };
-        let delta = state.yaw * self.max_steering_deg.to_radians();
+        let delta = self.steering_angle(state);
         let dir = DVec3::new(delta.cos(), -delta.sin(), 0.0);
         (dir * magnitude, DVec3::from_array(self.position))
+    }
+
+    /// Steering angle in effect, rad: δ = yaw·δ_max.
+    pub fn steering_angle(&self, state: &ThrusterState) -> f64 {
+        state.yaw * self.max_steering_deg.to_radians()
+    }
+
+    /// Side force of the steering foil, body frame, N, for the foil moving through the water
+    /// at `velocity` (body frame, m/s) in water of density `rho`.
+    ///
+    /// The foil's chord lies along the thrust, t̂ = (cos δ, −sin δ, 0); its normal is
+    /// ŝ = (sin δ, cos δ, 0). With the horizontal inflow at angle of attack α
+    /// (sin α = V·ŝ/|V|), the normal force is
+    /// F = −½·ρ·A·|V|²·(f_α·sin α·cos α + C_D90·sin α·|sin α|)·ŝ:
+    /// the lift of a low-aspect-ratio foil with Fujii's slope f_α = 6.13·Λ/(Λ + 2.25), as
+    /// the MMG standard model uses for rudders (Yasukawa and Yoshimura, J. Mar. Sci.
+    /// Technol. 20, 2015), and the cross-flow drag that takes over past the stall
+    /// ([`FOIL_CROSSFLOW_DRAG`]). Acting aft of the centre of gravity, it damps yaw and sway;
+    /// with the foil turned, it adds the rudder's turning force.
+    pub fn foil_force(&self, state: &ThrusterState, velocity: DVec3, rho: f64) -> DVec3 {
+        if self.foil_area == 0.0 {
+            return DVec3::ZERO;
+        }
+        let delta = self.steering_angle(state);
+        let (sin_d, cos_d) = delta.sin_cos();
+        let chord = DVec3::new(cos_d, -sin_d, 0.0);
+        let normal = DVec3::new(sin_d, cos_d, 0.0);
+        let (along, across) = (velocity.dot(chord), velocity.dot(normal));
+        let speed_sq = along * along + across * across;
+        if speed_sq == 0.0 {
+            return DVec3::ZERO;
+        }
+        let speed = speed_sq.sqrt();
+        let (sin_a, cos_a) = (across / speed, along.abs() / speed);
+        let slope = 6.13 * self.foil_aspect_ratio / (self.foil_aspect_ratio + 2.25);
+        let c_n = slope * sin_a * cos_a + FOIL_CROSSFLOW_DRAG * sin_a * sin_a.abs();
+        normal * (-0.5 * rho * self.foil_area * speed_sq * c_n)
     }
 }

@@ -9,6 +9,7 @@
 
 #![warn(missing_docs)]
 
+pub mod fleet;
 pub mod ocean_report;
 pub mod picture;
 pub mod recording;

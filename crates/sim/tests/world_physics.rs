@@ -1,5 +1,6 @@
 //! The world against analytic hydrostatics: a barge settles at its draft with the
-//! hydrostatic heave period; the motorboat coasts down; same spec, same trajectory.
+//! hydrostatic heave period; the motorboat reaches its top speed, turns a steady circle and
+//! coasts down; same spec, same trajectory.
 
 use std::path::Path;
 
@@ -94,6 +95,53 @@ fn the_motorboat_reaches_the_papers_top_speed() {
     assert!(
         (top - 25.0).abs() < 0.2 * 25.0,
         "top speed {top} m/s vs U_max 25 m/s"
+    );
+}
+
+#[test]
+fn the_motorboat_turns_a_steady_circle_of_a_few_lengths_at_full_steering() {
+    // Full thrust and full port helm from rest. Planing craft at full helm turn circles of
+    // about 2-4 hull lengths; without a lateral foil (or with the sphere's C_D alone) the
+    // hull pivots on the spot at several rad/s instead.
+    let spec = scenario(
+        "motorboat",
+        StartPose::default(),
+        ControllerSpec::Constant {
+            thrust: 1.0,
+            yaw: 1.0,
+        },
+        90.0,
+    );
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut yaw_rates = Vec::new();
+    let mut step = 0;
+    run(&spec, |w| {
+        step += 1;
+        if step <= 3000 {
+            return;
+        }
+        let s = w.body_state(0);
+        for k in 0..2 {
+            lo[k] = lo[k].min(s.position[k]);
+            hi[k] = hi[k].max(s.position[k]);
+        }
+        yaw_rates.push(s.angular_velocity.z);
+    });
+    let diameter = 0.5 * ((hi[0] - lo[0]) + (hi[1] - lo[1]));
+    let length = 8.0;
+    assert!(
+        (1.5 * length..5.0 * length).contains(&diameter),
+        "turning circle {diameter} m for an {length} m hull"
+    );
+    // To port (counterclockwise) and steady: the yaw rate keeps its sign and stays within
+    // 30 % of its mean over the last 30 s.
+    let mean = yaw_rates.iter().sum::<f64>() / yaw_rates.len() as f64;
+    assert!(mean > 0.0, "mean yaw rate {mean} rad/s");
+    assert!(
+        yaw_rates.iter().all(|r| (r - mean).abs() < 0.3 * mean),
+        "unsteady turn: yaw rate {:?}..{:?} rad/s around {mean}",
+        yaw_rates.iter().cloned().fold(f64::INFINITY, f64::min),
+        yaw_rates.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
     );
 }
 

@@ -3,8 +3,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use aeolus_sim::scenario_file::parse_scenario;
-use aeolus_sim::world::{ControllerSpec, StartPose, VesselEntry, World};
+use aeolus_sim::fleet::islands_fleet;
+use aeolus_sim::world::World;
 use clap::{Args, Subcommand};
 
 /// Subcommands of `aeolus bench`.
@@ -25,8 +25,6 @@ pub struct WorldBench {
     steps: u64,
 }
 
-const ISLANDS: &str = include_str!("../../../../assets/scenarios/islands.toml");
-
 /// Peak resident memory of this process, bytes (Linux), if known.
 fn peak_rss() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -37,33 +35,10 @@ fn peak_rss() -> Option<u64> {
 
 pub fn run(cmd: BenchCommand) -> Result<(), String> {
     let BenchCommand::World(args) = cmd;
-    if !(1..=1024).contains(&args.vessels) || args.steps == 0 {
-        return Err("invalid bench: allowed 1 to 1024 vessels and at least 1 step".into());
+    if args.steps == 0 {
+        return Err("invalid bench: --steps must be at least 1".into());
     }
-    let mut spec = parse_scenario(ISLANDS, "islands scenario")?;
-    // A grid of vessels in the open water south of the islands, 40 m apart, heading east.
-    let columns = 8;
-    spec.vessels = (0..args.vessels)
-        .map(|k| {
-            let (cx, cy) = ((k % columns) as f64, (k / columns) as f64);
-            VesselEntry {
-                name: format!("v{k}"),
-                vessel: "motorboat".into(),
-                start: StartPose {
-                    x: -400.0 + 40.0 * cx,
-                    y: -420.0 - 40.0 * cy,
-                    z: -0.45,
-                    heading_deg: 0.0,
-                    speed: 8.0,
-                },
-                controller: ControllerSpec::Autopilot {
-                    speed: 10.0,
-                    radius: 15.0,
-                },
-                waypoints: vec![[1000.0, -420.0 - 40.0 * cy]],
-            }
-        })
-        .collect();
+    let spec = islands_fleet(args.vessels)?;
     let mut world = World::new(&spec, Path::new(".")).map_err(|e| e.to_string())?;
     for _ in 0..10 {
         world.step();

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{Action, BodyState, HullForces, HullWrench, ThrusterState, Vessel, Wind};
+use aeolus_ocean::WaterSurface;
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 use rayon::prelude::*;
@@ -502,11 +503,22 @@ fn vessel_step(
     for (spec, thruster) in model.spec.thrusters.iter().zip(&mut v.thrusters) {
         spec.step(thruster, action, dt);
         let (f, p) = spec.body_force(thruster, speed);
-        total += aeolus_hull::Wrench::at(
-            state.orientation * f,
-            state.position + state.orientation * p,
-            g,
-        );
+        let at = state.position + state.orientation * p;
+        total += aeolus_hull::Wrench::at(state.orientation * f, at, g);
+        // The steering foil works where it is under water, on its velocity through the
+        // water (orbital motion and the wind-driven current included, as for the hull).
+        if spec.foil_area > 0.0 {
+            let water = sea.sample(at.x, at.y);
+            if at.z < water.elevation {
+                let current = wind.unit() * (params.current_factor * wind.speed);
+                let through_water = state.linear_velocity + state.angular_velocity.cross(at - g)
+                    - DVec3::from_array(water.velocity)
+                    - current;
+                let body_velocity = state.orientation.inverse() * through_water;
+                let side = spec.foil_force(thruster, body_velocity, params.water_density);
+                total += aeolus_hull::Wrench::at(state.orientation * side, at, g);
+            }
+        }
     }
     v.last_wrench = wrench;
     v.last_action = action;
