@@ -1,11 +1,41 @@
 //! # aeolus-sensors
 //!
 //! What an agent perceives, as section 3.D of the Aeolus Ocean paper defines it: a sonar-like
-//! ray fan for static obstacles, a rotating radar-like beam with a track cache for other
-//! vessels, and phenomenological camera detection fused into those tracks, all cast against
-//! parry shapes (the terrain heightfield and the vessels' colliders) through borrowed query
-//! views. It sees no rigid-body engine and no Python.
+//! ray fan for static obstacles (eq. 44, 46) and a rotating radar-like beam with a track
+//! cache for other vessels (eq. 45, 47), cast against parry shapes — the terrain
+//! heightfields and the vessels' colliders — through a borrowed [`SensorScene`] view. It sees
+//! no rigid-body engine and no Python.
 //!
-//! This crate is laid down with the workspace; its contents arrive with the sensors issue.
+//! ```
+//! use aeolus_sensors::{Obstacle, SensorScene, SonarSpec, sonar_scan};
+//! use glam::DVec3;
+//! use parry3d::math::Pose;
+//! use parry3d::shape::Cuboid;
+//!
+//! // A wall 60 m east of a vessel heading east.
+//! let wall = Cuboid::new(glam::Vec3::new(1.0, 50.0, 20.0));
+//! let scene = SensorScene::new(vec![Obstacle::new(&wall, Pose::translation(61.0, 0.0, 0.0))], vec![]);
+//! let mut returns = Vec::new();
+//! sonar_scan(&SonarSpec::default(), &scene, DVec3::ZERO, 0.0, &mut returns);
+//! assert!(returns[0].hit && (returns[0].fraction * 150.0 - 60.0 / 4f64.to_radians().cos()).abs() < 1e-3);
+//! # let _ = &returns;
+//! ```
+//!
+//! ## Frames
+//!
+//! The project's: world x east, y north, z up; angles counterclockwise from +x; body x
+//! forward, y to port. Both sensors are stabilised in roll and pitch (as scanning sonars and
+//! marine radars are), so they turn with the vessel's heading only; bearings are
+//! counterclockwise from the bow (positive to port).
 
 #![warn(missing_docs)]
+
+mod error;
+mod radar;
+mod scene;
+mod sonar;
+
+pub use error::SensorError;
+pub use radar::{RadarMode, RadarSpec, RadarState, Track, radar_step};
+pub use scene::{Obstacle, SensorScene, VesselTarget};
+pub use sonar::{SonarReturn, SonarSpec, sonar_scan};
