@@ -15,5 +15,6 @@ pub mod picture;
 pub mod recording;
 pub mod run;
 pub mod scenario_file;
+pub mod task;
 pub mod terrain;
 pub mod world;
