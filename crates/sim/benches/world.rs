@@ -1,11 +1,14 @@
 //! Criterion bench of whole world steps: the islands scene with 32 motorboats (924
 //! triangles each) on the TMA sea — ocean, hull forces, thrusters and rapier together.
 //! Throughput is in vessel-steps; `aeolus bench world` reports the same scene by stage.
+//! And decisions of the 32-agent training scene (sensors, observations and rewards too),
+//! in agent physics steps; `aeolus bench train-scene` reports it by stage.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use aeolus_sim::fleet::islands_fleet;
+use aeolus_sim::training::{TrainingScene, TrainingSpec};
 use aeolus_sim::world::World;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
@@ -31,5 +34,28 @@ fn world_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, world_step);
+fn training_scene_step(c: &mut Criterion) {
+    let spec = TrainingSpec::default();
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).expect("default scene");
+    let mut batch = scene.new_batch();
+    let actions = vec![[0.7, 0.2]; scene.len()];
+    for _ in 0..4 {
+        scene.step(&actions, &mut batch).expect("valid actions");
+    }
+    let mut group = c.benchmark_group("training_scene");
+    group.sample_size(20);
+    // One decision: `decision_period` physics steps of every agent.
+    group.throughput(Throughput::Elements(
+        (scene.len() * spec.decision_period) as u64,
+    ));
+    group.bench_function(format!("{} agents, one decision", scene.len()), |b| {
+        b.iter(|| {
+            scene.step(&actions, &mut batch).expect("valid actions");
+            black_box(batch.rewards[0])
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, world_step, training_scene_step);
 criterion_main!(benches);

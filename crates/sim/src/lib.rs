@@ -17,4 +17,5 @@ pub mod run;
 pub mod scenario_file;
 pub mod task;
 pub mod terrain;
+pub mod training;
 pub mod world;

@@ -80,6 +80,7 @@ fn a_vessel_driven_ashore_collides_and_does_not_tunnel() {
         duration: 45.0,
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
+        walls: Vec::new(),
         islands: vec![spec_island],
         recording: Default::default(),
         vessels: vec![VesselEntry {
@@ -136,6 +137,7 @@ fn waypoints_on_land_are_rejected() {
         duration: 1.0,
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
+        walls: Vec::new(),
         islands: vec![island(2)],
         recording: Default::default(),
         vessels: vec![VesselEntry {

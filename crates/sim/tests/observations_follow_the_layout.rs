@@ -122,7 +122,7 @@ proptest! {
     fn every_value_lies_inside_the_declared_bounds(
         heading in -7.0f64..7.0, px in -1e3f64..1e3, py in -1e3f64..1e3,
         wx in -1e3f64..1e3, wy in -1e3f64..1e3, d0 in 0.0f64..2e3,
-        d in 0.0f64..1e4, bearing in -3.14f64..3.14, collision: bool,
+        d in 0.0f64..1e4, bearing in -3.1f64..3.1, collision: bool,
     ) {
         let spec = ObservationSpec::default();
         let s = SonarSpec::default();

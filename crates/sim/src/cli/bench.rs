@@ -12,6 +12,23 @@ use clap::{Args, Subcommand};
 pub enum BenchCommand {
     /// The islands scenario (TMA sea, two islands) with N motorboats on autopilot.
     World(WorldBench),
+    /// The 32-agent training scene (ocean, hull forces, rapier, sonar, radar,
+    /// observations, rewards) under the waypoint autopilot.
+    TrainScene(TrainSceneBench),
+}
+
+/// Options of `aeolus bench train-scene`.
+#[derive(Debug, Args)]
+pub struct TrainSceneBench {
+    /// Decision steps to time (5 physics steps each at the defaults).
+    #[arg(long, default_value_t = 400)]
+    steps: u64,
+    /// Training-scene TOML file. [default: the paper's 4 × 4 areas, 2 agents each]
+    #[arg(long)]
+    config: Option<std::path::PathBuf>,
+    /// Worker threads. [default: all cores]
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 /// Options of `aeolus bench world`.
@@ -34,7 +51,10 @@ fn peak_rss() -> Option<u64> {
 }
 
 pub fn run(cmd: BenchCommand) -> Result<(), String> {
-    let BenchCommand::World(args) = cmd;
+    let args = match cmd {
+        BenchCommand::World(args) => args,
+        BenchCommand::TrainScene(b) => return train_scene(b),
+    };
     if args.steps == 0 {
         return Err("invalid bench: --steps must be at least 1".into());
     }
@@ -62,6 +82,44 @@ pub fn run(cmd: BenchCommand) -> Result<(), String> {
             "sea": 1e3 * world.timings.sea_s / args.steps as f64,
             "vessels": 1e3 * world.timings.vessels_s / args.steps as f64,
             "physics": 1e3 * world.timings.physics_s / args.steps as f64,
+        },
+        "peak_rss_mb": peak_rss().map(|b| b as f64 / 1048576.0),
+    });
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
+    );
+    Ok(())
+}
+
+fn train_scene(b: TrainSceneBench) -> Result<(), String> {
+    use crate::cli::train_scene::{Policy, TrainSceneArgs, run_scene};
+    let args = TrainSceneArgs {
+        config: b.config,
+        steps: b.steps,
+        policy: Policy::Autopilot,
+        seed: None,
+        threads: b.threads,
+        quiet: true,
+    };
+    let (scene, wall) = run_scene(&args, false)?;
+    let physics_steps = b.steps * scene.spec.decision_period as u64;
+    let t = &scene.world.timings;
+    let report = serde_json::json!({
+        "agents": scene.len(),
+        "decision_steps": b.steps,
+        "physics_steps": physics_steps,
+        "threads": b
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        "wall_s": wall,
+        "agent_steps_per_s": (physics_steps * scene.len() as u64) as f64 / wall,
+        "real_time_factor": physics_steps as f64 * scene.spec.dt / wall,
+        "stage_ms_per_physics_step": {
+            "sea": 1e3 * t.sea_s / physics_steps as f64,
+            "vessels": 1e3 * t.vessels_s / physics_steps as f64,
+            "rapier": 1e3 * t.physics_s / physics_steps as f64,
+            "sensors_rewards_observations": 1e3 * (wall - t.sea_s - t.vessels_s - t.physics_s) / physics_steps as f64,
         },
         "peak_rss_mb": peak_rss().map(|b| b as f64 / 1048576.0),
     });

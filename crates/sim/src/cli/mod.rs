@@ -5,6 +5,7 @@ mod hull;
 mod ocean;
 mod run;
 mod terrain;
+pub(crate) mod train_scene;
 
 use clap::{Parser, Subcommand};
 
@@ -34,6 +35,9 @@ enum Command {
     /// Hull hydrostatics and the built-in vessel library.
     #[command(subcommand)]
     Hull(hull::HullCommand),
+    /// The batched 32-agent training scene under a scripted policy: episode statistics
+    /// per agent as JSON.
+    TrainScene(train_scene::TrainSceneArgs),
 }
 
 /// Runs the parsed command line.
@@ -45,5 +49,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Some(Command::Hull(cmd)) => hull::run(cmd),
         Some(Command::Terrain(args)) => terrain::run(args),
         Some(Command::Bench(cmd)) => bench::run(cmd),
+        Some(Command::TrainScene(args)) => train_scene::run(args),
     }
 }

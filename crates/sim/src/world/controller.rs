@@ -55,7 +55,7 @@ impl Default for ControllerSpec {
 }
 
 /// A controller: one action per step from what it sees.
-pub trait Controller: Send {
+pub trait Controller: Send + Sync {
     /// The action for this step.
     fn act(&mut self, input: &ControllerInput) -> Action;
     /// Waypoints reached so far.

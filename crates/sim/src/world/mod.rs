@@ -8,5 +8,5 @@ pub mod world;
 
 pub use controller::{Controller, ControllerInput, ControllerSpec};
 pub use sea::Sea;
-pub use spec::{RecordingSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry};
+pub use spec::{RecordingSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, WallSpec};
 pub use world::{CollisionFlags, StepTimings, VesselBody, World, WorldError};

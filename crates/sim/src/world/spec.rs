@@ -100,6 +100,9 @@ pub struct ScenarioSpec {
     /// Procedural islands and reefs (Algorithm 2). Default none.
     #[serde(default)]
     pub islands: Vec<IslandSpec>,
+    /// Straight walls (the enclosures of the training areas, breakwaters). Default none.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
 }
@@ -121,6 +124,7 @@ impl ScenarioSpec {
             hull_forces: HullForceParams::default(),
             recording: RecordingSpec::default(),
             islands: Vec::new(),
+            walls: Vec::new(),
             vessels: vec![VesselEntry {
                 name: vessel.to_owned(),
                 vessel: vessel.into(),
@@ -137,6 +141,29 @@ fn default_dt() -> f64 {
 }
 fn default_duration() -> f64 {
     60.0
+}
+
+/// A straight vertical wall from the seabed to `height` above the still-water level.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// One end (east, north), m.
+    pub from: [f64; 2],
+    /// The other end (east, north), m.
+    pub to: [f64; 2],
+    /// Height of its top above the still-water level, m. Default 3.
+    #[serde(default = "default_wall_height")]
+    pub height: f64,
+    /// Thickness, m. Default 1.
+    #[serde(default = "default_wall_thickness")]
+    pub thickness: f64,
+}
+
+fn default_wall_height() -> f64 {
+    3.0
+}
+fn default_wall_thickness() -> f64 {
+    1.0
 }
 
 /// How a run is recorded (the file is named on the command line).

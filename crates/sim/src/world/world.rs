@@ -7,7 +7,8 @@ use std::sync::Arc;
 use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{Action, BodyState, HullForces, HullWrench, ThrusterState, Vessel, Wind};
 use aeolus_ocean::WaterSurface;
-use glam::{DQuat, DVec3, Quat, Vec3};
+use aeolus_sensors::{Obstacle, SensorScene, VesselTarget};
+use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 use rayon::prelude::*;
 
@@ -74,6 +75,9 @@ pub struct VesselBody {
     pub last_wrench: HullWrench,
     /// The action of the last step.
     pub last_action: Action,
+    /// Radius of the smallest vertical cylinder about the centre of gravity that holds
+    /// the hull, m (for the sensors' angular extents).
+    pub radius: f64,
 }
 
 impl std::fmt::Debug for VesselBody {
@@ -110,6 +114,8 @@ pub struct World {
     pub vessels: Vec<VesselBody>,
     /// The islands' heightmaps (their colliders are in `physics`).
     pub terrain: Vec<Heightmap>,
+    /// The static colliders the sensors see: the islands' heightfields and the walls.
+    pub obstacles: Vec<ColliderHandle>,
     /// Simulation time, s.
     pub time: f64,
     /// Steps taken.
@@ -162,6 +168,7 @@ impl World {
             SeaSpec::Calm { .. } => 150.0,
         };
         let mut terrain = Vec::with_capacity(spec.islands.len());
+        let mut obstacles = Vec::with_capacity(spec.islands.len() + spec.walls.len());
         for (k, island) in spec.islands.iter().enumerate() {
             let key = |f: &str| format!("islands[{k}].{f}");
             if !(island.size.is_finite() && island.size > 0.0 && island.size <= 1e5) {
@@ -203,8 +210,50 @@ impl World {
                 Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
             ))
             .build();
-            physics.insert_collider(collider, None);
+            obstacles.push(physics.insert_collider(collider, None));
             terrain.push(map);
+        }
+        for (k, wall) in spec.walls.iter().enumerate() {
+            let key = |f: &str| format!("walls[{k}].{f}");
+            if !wall.from.iter().chain(&wall.to).all(|v| v.is_finite()) {
+                return Err(invalid(key("from"), "allowed finite coordinates, m"));
+            }
+            let (a, b) = (DVec2::from_array(wall.from), DVec2::from_array(wall.to));
+            let length = (b - a).length();
+            if !(length > 0.0 && length <= 1e5) {
+                return Err(invalid(
+                    key("to"),
+                    format!("{length} m from `from`: allowed (0, 1e5] m"),
+                ));
+            }
+            if !(wall.height.is_finite() && wall.height > 0.0 && wall.height <= 100.0) {
+                return Err(invalid(
+                    key("height"),
+                    format!("{} m: allowed (0, 100] m", wall.height),
+                ));
+            }
+            if !(wall.thickness.is_finite() && wall.thickness > 0.0 && wall.thickness <= 100.0) {
+                return Err(invalid(
+                    key("thickness"),
+                    format!("{} m: allowed (0, 100] m", wall.thickness),
+                ));
+            }
+            // From the seabed to its top, centred on the segment.
+            let mid = 0.5 * (a + b);
+            let half_height = 0.5 * (wall.height + seabed);
+            let centre_z = wall.height - half_height;
+            let along = (b - a).y.atan2((b - a).x);
+            let collider = ColliderBuilder::cuboid(
+                0.5 * length as f32,
+                0.5 * wall.thickness as f32,
+                half_height as f32,
+            )
+            .position(Pose::from_parts(
+                Vec3::new(mid.x as f32, mid.y as f32, centre_z as f32),
+                Quat::from_rotation_z(along as f32),
+            ))
+            .build();
+            obstacles.push(physics.insert_collider(collider, None));
         }
         let ground = |x: f64, y: f64| {
             terrain
@@ -351,7 +400,14 @@ impl World {
                 }
             };
             let thrusters = vec![ThrusterState::default(); vessel.spec.thrusters.len()];
+            let radius_about_cog = vessel
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| (*v - vessel.cog).truncate().length())
+                .fold(0.0, f64::max);
             vessels.push(VesselBody {
+                radius: radius_about_cog,
                 name: entry.name.clone(),
                 body: handle,
                 collider,
@@ -370,6 +426,7 @@ impl World {
             wind,
             vessels,
             terrain,
+            obstacles,
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
@@ -392,6 +449,76 @@ impl World {
             linear_velocity: b.linvel().as_dvec3(),
             angular_velocity: b.angvel().as_dvec3(),
         }
+    }
+
+    /// Height of the terrain at (x, y), m (negative under water): the highest island there,
+    /// −∞ where no island is (over the flat seabed).
+    pub fn ground(&self, x: f64, y: f64) -> f64 {
+        self.terrain
+            .iter()
+            .filter_map(|m| m.height_at(x, y))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Position of vessel `i`'s centre of gravity, world frame, m.
+    pub fn centre_of_gravity(&self, i: usize) -> DVec3 {
+        let s = self.body_state(i);
+        s.position + s.orientation * self.vessels[i].vessel.cog
+    }
+
+    /// Heading of vessel `i`, rad counterclockwise from east (its bow's horizontal
+    /// direction).
+    pub fn heading(&self, i: usize) -> f64 {
+        let f = self.body_state(i).orientation * DVec3::X;
+        f.y.atan2(f.x)
+    }
+
+    /// A view of the world for the sensors: the static obstacles and every vessel (in the
+    /// world's order), borrowed from the rapier sets.
+    pub fn sensor_scene(&self) -> SensorScene<'_> {
+        let colliders = &self.physics.colliders;
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|&h| {
+                let c = &colliders[h];
+                Obstacle::new(c.shape(), *c.position())
+            })
+            .collect();
+        let vessels = (0..self.vessels.len())
+            .map(|i| {
+                let c = &colliders[self.vessels[i].collider];
+                let s = self.body_state(i);
+                VesselTarget {
+                    shape: c.shape(),
+                    pose: *c.position(),
+                    position: s.position + s.orientation * self.vessels[i].vessel.cog,
+                    velocity: s.linear_velocity,
+                    heading: self.heading(i),
+                    radius: self.vessels[i].radius,
+                }
+            })
+            .collect();
+        SensorScene::new(obstacles, vessels)
+    }
+
+    /// Moves vessel `i` to (x, y) with heading `heading` (rad counterclockwise from east) and
+    /// forward speed `speed` (m/s), upright at height `z` of its body origin, without
+    /// rotation; its thrusters are reset. For episode resets.
+    pub fn place_vessel(&mut self, i: usize, x: f64, y: f64, z: f64, heading: f64, speed: f64) {
+        let v = &mut self.vessels[i];
+        let rotation = Quat::from_rotation_z(heading as f32);
+        let body = &mut self.physics.bodies[v.body];
+        body.set_position(
+            Pose::from_parts(Vec3::new(x as f32, y as f32, z as f32), rotation),
+            true,
+        );
+        body.set_linvel(rotation * Vec3::new(speed as f32, 0.0, 0.0), true);
+        body.set_angvel(Vec3::ZERO, true);
+        for t in &mut v.thrusters {
+            *t = ThrusterState::default();
+        }
+        v.collision = CollisionFlags::default();
     }
 
     /// Sets the action of an `external` vessel (ignored by the other controllers).

@@ -1,0 +1,8 @@
+//! The 32-agent training scene of section 3.A.ii: a grid of enclosed training areas, each
+//! with an island and its agents, on one ocean, stepped as a batch.
+
+mod scene;
+mod spec;
+
+pub use scene::{Agent, AgentStats, StepBatch, TrainingScene};
+pub use spec::TrainingSpec;

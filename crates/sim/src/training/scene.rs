@@ -1,0 +1,547 @@
+//! The batched training scene: every agent acts, the world steps, the sensors sweep, the
+//! rewards are summed and finished episodes restart — all in preallocated buffers.
+
+use std::path::Path;
+
+use aeolus_hull::Action;
+use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
+use glam::{DVec2, DVec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use super::spec::TrainingSpec;
+use crate::task::{
+    ObservationInput, ObservationLayout, RewardInput, RewardTerms, observe, step_reward,
+};
+use crate::terrain::IslandSpec;
+use crate::world::{ControllerSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec, World};
+
+/// One agent's episode and sensors (the data; the task's functions are pure).
+#[derive(Clone, Debug)]
+pub struct Agent {
+    /// Its training area (row-major in the grid).
+    pub area: usize,
+    /// Its own random stream (spawns and waypoints), ChaCha8 with stream = agent index.
+    pub rng: ChaCha8Rng,
+    /// The current waypoint (east, north), m.
+    pub waypoint: DVec2,
+    /// The waypoint of the previous episode (where a failed episode restarts), m.
+    pub previous_waypoint: DVec2,
+    /// Distance to the waypoint when the episode began, d_WP^{τ(t=0)}, m.
+    pub initial_distance: f64,
+    /// Physics steps in this episode.
+    pub steps: u64,
+    /// Physics steps in collision in this episode.
+    pub collision_steps: u64,
+    /// The sonar's last returns.
+    pub sonar: Vec<SonarReturn>,
+    /// Time since the sonar last pinged, s.
+    pub since_ping: f64,
+    /// The radar and its tracks.
+    pub radar: RadarState,
+    /// Sum of the rewards of this episode.
+    pub episode_return: f64,
+    /// What the agent has done so far.
+    pub stats: AgentStats,
+}
+
+/// Per-agent totals over a run, for logs and the `train-scene` summary.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct AgentStats {
+    /// Episodes finished.
+    pub episodes: u64,
+    /// Episodes ended at the waypoint.
+    pub waypoints_reached: u64,
+    /// Episodes ended by T_Col steps in collision.
+    pub collision_ends: u64,
+    /// Episodes truncated at T_max.
+    pub truncations: u64,
+    /// Physics steps in collision, over all episodes.
+    pub collision_steps: u64,
+    /// Sum over finished episodes of their length over T_max.
+    pub length_ratio_sum: f64,
+    /// Sum over finished episodes of their returns.
+    pub return_sum: f64,
+    /// Every reward term summed over all steps.
+    pub terms: RewardTerms,
+}
+
+/// What one batched step returns, one row per agent (preallocated, reused).
+#[derive(Clone, Debug, Default)]
+pub struct StepBatch {
+    /// Observations after the step (of the new episode for agents that were reset),
+    /// agents × layout length, row-major.
+    pub observations: Vec<f32>,
+    /// Reward of the step, summed over the decision period (terminal rewards included).
+    pub rewards: Vec<f32>,
+    /// The episode ended by the task (waypoint reached, or too long in collision).
+    pub terminated: Vec<bool>,
+    /// The episode ended by the time limit T_max.
+    pub truncated: Vec<bool>,
+    /// The last observation of the episode that ended, for agents that were reset
+    /// (zeros elsewhere), agents × layout length.
+    pub final_observations: Vec<f32>,
+    /// Every reward term, summed over the decision period.
+    pub terms: Vec<RewardTerms>,
+    /// Whether the vessel was in collision at the end of the step.
+    pub collision: Vec<bool>,
+    /// Distance to the nearest tracked vessel, m (∞ without tracks).
+    pub nearest_target: Vec<f64>,
+}
+
+/// The scene: the world with every agent's vessel, and the agents (the data).
+#[derive(Debug)]
+pub struct TrainingScene {
+    /// The scene's model.
+    pub spec: TrainingSpec,
+    /// The world (all areas, one ocean).
+    pub world: World,
+    /// The agents, in the world's vessel order.
+    pub agents: Vec<Agent>,
+    /// The observation layout.
+    pub layout: ObservationLayout,
+    /// T_max, physics steps.
+    pub max_steps: u64,
+    /// U_max of the vessel, m/s.
+    pub max_speed: f64,
+    /// Height of the body origin at the still-water equilibrium, m (for resets).
+    rest_z: f64,
+}
+
+/// Lower-left corner of area `a` of a `grid`-wide grid of `size` m areas centred on the
+/// origin.
+fn area_origin(a: usize, grid: usize, size: f64) -> DVec2 {
+    let half = 0.5 * grid as f64 * size;
+    DVec2::new(
+        (a % grid) as f64 * size - half,
+        (a / grid) as f64 * size - half,
+    )
+}
+
+/// A uniform random point of area `a`, `margin` from its walls.
+fn random_point(rng: &mut ChaCha8Rng, a: usize, spec: &TrainingSpec) -> DVec2 {
+    let o = area_origin(a, spec.grid, spec.area_size);
+    let span = spec.area_size - 2.0 * spec.spawn_margin;
+    o + DVec2::splat(spec.spawn_margin)
+        + DVec2::new(rng.random::<f64>(), rng.random::<f64>()) * span
+}
+
+/// Tries for a point in open water before giving up.
+const SPAWN_TRIES: usize = 10_000;
+
+impl TrainingScene {
+    /// Builds the scene of `spec`; a vessel file is looked up relative to `base`.
+    pub fn new(spec: &TrainingSpec, base: &Path) -> Result<Self, String> {
+        spec.validate()?;
+        let n = spec.agents();
+        let areas = spec.grid * spec.grid;
+        // Islands: one per area, each at a random point of its area's central half, with
+        // its own noise seed.
+        let mut layout_rng = ChaCha8Rng::seed_from_u64(spec.seed);
+        layout_rng.set_stream(u64::MAX);
+        let islands: Vec<IslandSpec> = if spec.islands {
+            (0..areas)
+                .map(|a| {
+                    let o = area_origin(a, spec.grid, spec.area_size);
+                    let c = o
+                        + DVec2::splat(0.25 * spec.area_size)
+                        + DVec2::new(layout_rng.random::<f64>(), layout_rng.random::<f64>())
+                            * (0.5 * spec.area_size);
+                    IslandSpec {
+                        centre: c.to_array(),
+                        size: 0.6 * spec.area_size,
+                        grid: spec.island_grid,
+                        seed: Some(spec.seed.wrapping_mul(1_000_003).wrapping_add(a as u64)),
+                        params: Default::default(),
+                    }
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        // Enclosures: the grid lines, each shared by the areas on either side.
+        let half = 0.5 * spec.grid as f64 * spec.area_size;
+        let mut walls = Vec::new();
+        for k in 0..=spec.grid {
+            let at = k as f64 * spec.area_size - half;
+            walls.push(WallSpec {
+                from: [at, -half],
+                to: [at, half],
+                height: 3.0,
+                thickness: 1.0,
+            });
+            walls.push(WallSpec {
+                from: [-half, at],
+                to: [half, at],
+                height: 3.0,
+                thickness: 1.0,
+            });
+        }
+        // A probe world with the terrain only, to place the vessels in open water.
+        let mut scenario = ScenarioSpec {
+            seed: spec.seed,
+            dt: spec.dt,
+            duration: 0.0,
+            sea: spec.sea.clone(),
+            hull_forces: spec.hull_forces,
+            recording: Default::default(),
+            islands,
+            walls,
+            vessels: Vec::new(),
+        };
+        let probe = {
+            let mut s = scenario.clone();
+            s.vessels = vec![VesselEntry {
+                name: "probe".into(),
+                vessel: spec.vessel.clone(),
+                start: StartPose {
+                    x: -half - 1e4,
+                    y: -half - 1e4,
+                    ..Default::default()
+                },
+                controller: ControllerSpec::External,
+                waypoints: Vec::new(),
+            }];
+            World::new(&s, base).map_err(|e| e.to_string())?
+        };
+        let vessel = probe.vessels[0].vessel.clone();
+        let max_speed = vessel.spec.max_speed;
+        let rest_z = -aeolus_hull::hydrostatics::equilibrium_draft(
+            &vessel.mesh,
+            vessel.spec.mass,
+            &spec.hull_forces,
+        )
+        .map_err(|e| format!("vessel `{}`: {e}", spec.vessel.display()))?;
+        let clearance = 2.0 * probe.vessels[0].radius + 5.0;
+        let mut agents = Vec::with_capacity(n);
+        let mut starts: Vec<DVec2> = Vec::with_capacity(n);
+        for i in 0..n {
+            let area = i / spec.agents_per_area;
+            let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+            rng.set_stream(i as u64);
+            let open = |p: DVec2, starts: &[DVec2]| {
+                probe.ground(p.x, p.y) < -2.0 && starts.iter().all(|s| s.distance(p) > clearance)
+            };
+            let mut start = None;
+            for _ in 0..SPAWN_TRIES {
+                let p = random_point(&mut rng, area, spec);
+                if open(p, &starts) {
+                    start = Some(p);
+                    break;
+                }
+            }
+            let start = start.ok_or_else(|| {
+                format!("no open water for agent {i} in area {area}: the island fills it")
+            })?;
+            starts.push(start);
+            let heading: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+            scenario.vessels.push(VesselEntry {
+                name: format!("agent{i}"),
+                vessel: spec.vessel.clone(),
+                start: StartPose {
+                    x: start.x,
+                    y: start.y,
+                    z: rest_z,
+                    heading_deg: heading.to_degrees(),
+                    speed: 0.0,
+                },
+                controller: ControllerSpec::External,
+                waypoints: Vec::new(),
+            });
+            let beam = rng.random::<f64>() * std::f64::consts::TAU;
+            agents.push(Agent {
+                area,
+                rng,
+                waypoint: start,
+                previous_waypoint: start,
+                initial_distance: 1.0,
+                steps: 0,
+                collision_steps: 0,
+                sonar: Vec::with_capacity(spec.sonar.rays),
+                since_ping: 0.0,
+                radar: RadarState::new(beam),
+                episode_return: 0.0,
+                stats: AgentStats::default(),
+            });
+        }
+        let world = World::new(&scenario, base).map_err(|e| e.to_string())?;
+        let layout = ObservationLayout::new(spec.sonar.rays, &spec.observation);
+        let max_steps = spec.episode_steps(max_speed);
+        let mut scene = Self {
+            spec: spec.clone(),
+            world,
+            agents,
+            layout,
+            max_steps,
+            max_speed,
+            rest_z,
+        };
+        for i in 0..n {
+            scene.new_waypoint(i);
+        }
+        scene.sense(true, 0.0);
+        Ok(scene)
+    }
+
+    /// Number of agents.
+    pub fn len(&self) -> usize {
+        self.agents.len()
+    }
+
+    /// Whether the scene has no agents (never: at least one is required).
+    pub fn is_empty(&self) -> bool {
+        self.agents.is_empty()
+    }
+
+    /// A batch with every buffer sized for this scene.
+    pub fn new_batch(&self) -> StepBatch {
+        let (n, len) = (self.len(), self.layout.len);
+        StepBatch {
+            observations: vec![0.0; n * len],
+            rewards: vec![0.0; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            final_observations: vec![0.0; n * len],
+            terms: vec![RewardTerms::default(); n],
+            collision: vec![false; n],
+            nearest_target: vec![f64::INFINITY; n],
+        }
+    }
+
+    /// Draws agent `i` a new waypoint in open water of its area, at least
+    /// `min_waypoint_distance` from the vessel, and starts its episode.
+    fn new_waypoint(&mut self, i: usize) {
+        let here = self.world.centre_of_gravity(i).truncate();
+        let spec = &self.spec;
+        let agent = &mut self.agents[i];
+        let mut candidate = here;
+        for _ in 0..SPAWN_TRIES {
+            candidate = random_point(&mut agent.rng, agent.area, spec);
+            if self.world.ground(candidate.x, candidate.y) < -2.0
+                && candidate.distance(here) >= spec.min_waypoint_distance
+            {
+                break;
+            }
+        }
+        agent.previous_waypoint = agent.waypoint;
+        agent.waypoint = candidate;
+        agent.initial_distance = candidate.distance(here).max(spec.waypoint_radius);
+        agent.steps = 0;
+        agent.collision_steps = 0;
+        agent.episode_return = 0.0;
+    }
+
+    /// Runs the sensors of every agent over `dt` seconds (the sonar when its ping is due,
+    /// or for every agent with `force`).
+    fn sense(&mut self, force: bool, dt: f64) {
+        let scene = self.world.sensor_scene();
+        let (sonar, radar) = (&self.spec.sonar, &self.spec.radar);
+        self.agents
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, agent)| {
+                agent.since_ping += dt;
+                if force || agent.since_ping >= sonar.ping_interval - 1e-9 {
+                    let me = &scene.vessels[i];
+                    sonar_scan(sonar, &scene, me.position, me.heading, &mut agent.sonar);
+                    agent.since_ping = 0.0;
+                }
+                radar_step(radar, &mut agent.radar, &scene, i, dt);
+            });
+    }
+
+    /// The reward input of agent `i` now.
+    fn reward_terms(&self, i: usize) -> RewardTerms {
+        let state = self.world.body_state(i);
+        let forward = (state.orientation * DVec3::X)
+            .truncate()
+            .normalize_or_zero();
+        let agent = &self.agents[i];
+        let here = self.world.centre_of_gravity(i).truncate();
+        let to_wp = (agent.waypoint - here).normalize_or_zero();
+        step_reward(
+            &RewardInput {
+                velocity: state.linear_velocity.truncate(),
+                forward,
+                to_waypoint: to_wp,
+                collision: self.world.vessels[i].collision.any(),
+                sonar: &agent.sonar,
+                sonar_range: self.spec.sonar.range,
+                tracks: &agent.radar.tracks,
+                max_speed: self.max_speed,
+                max_steps: self.max_steps as f64,
+            },
+            &self.spec.rewards,
+        )
+    }
+
+    /// Writes agent `i`'s observation into `out`.
+    pub fn observe_agent(&self, i: usize, out: &mut [f32]) {
+        let state = self.world.body_state(i);
+        let forward = (state.orientation * DVec3::X)
+            .truncate()
+            .normalize_or_zero();
+        let agent = &self.agents[i];
+        observe(
+            &ObservationInput {
+                collision: self.world.vessels[i].collision.any(),
+                forward,
+                position: self.world.centre_of_gravity(i).truncate(),
+                waypoint: agent.waypoint,
+                initial_distance: agent.initial_distance,
+                sonar: &agent.sonar,
+                tracks: &agent.radar.tracks,
+                max_speed: self.max_speed,
+            },
+            &self.spec.observation,
+            out,
+        );
+    }
+
+    /// Writes every agent's observation into `batch.observations`.
+    pub fn observe_all(&self, batch: &mut StepBatch) {
+        let len = self.layout.len;
+        batch
+            .observations
+            .par_chunks_mut(len)
+            .enumerate()
+            .for_each(|(i, row)| self.observe_agent(i, row));
+    }
+
+    /// One decision step of every agent: `actions[i]` = [thrust, yaw] ∈ [−1, 1]² for
+    /// agent i. Runs `decision_period` physics steps, the sensors and the rewards, ends and
+    /// restarts finished episodes, and fills `batch`. A NaN or out-of-range action is an
+    /// error naming the agent; nothing is stepped then.
+    pub fn step(&mut self, actions: &[[f64; 2]], batch: &mut StepBatch) -> Result<(), String> {
+        let n = self.len();
+        if actions.len() != n {
+            return Err(format!(
+                "{} actions for {n} agents: one [thrust, yaw] per agent",
+                actions.len()
+            ));
+        }
+        let mut parsed = Vec::with_capacity(n);
+        for (i, a) in actions.iter().enumerate() {
+            parsed.push(Action::new(a[0], a[1]).map_err(|e| format!("action of agent {i}: {e}"))?);
+        }
+        for (i, a) in parsed.into_iter().enumerate() {
+            self.world.set_external_action(i, a);
+        }
+        for t in &mut batch.terms {
+            *t = RewardTerms::default();
+        }
+        batch.rewards.iter_mut().for_each(|r| *r = 0.0);
+        let period = self.spec.decision_period;
+        for _ in 0..period {
+            self.world.step();
+            for i in 0..n {
+                let terms = self.reward_terms(i);
+                accumulate(&mut batch.terms[i], &terms);
+                batch.rewards[i] += terms.reward as f32;
+                let agent = &mut self.agents[i];
+                agent.steps += 1;
+                if self.world.vessels[i].collision.any() {
+                    agent.collision_steps += 1;
+                    agent.stats.collision_steps += 1;
+                }
+            }
+        }
+        self.sense(false, self.spec.dt * period as f64);
+        // Episode ends, checked at the decision boundary.
+        let len = self.layout.len;
+        for i in 0..n {
+            let here = self.world.centre_of_gravity(i).truncate();
+            let colliding = self.world.vessels[i].collision.any();
+            let agent = &self.agents[i];
+            let reached = here.distance(agent.waypoint) < self.spec.waypoint_radius;
+            let stuck = agent.collision_steps > self.spec.collision_steps;
+            let out_of_time = agent.steps >= self.max_steps;
+            let (terminated, truncated) = (reached || stuck, !(reached || stuck) && out_of_time);
+            // Eq. (49): r_WP on reaching the waypoint out of collision, r_Col,τ on ending in
+            // collision.
+            let terminal = if reached && !colliding {
+                self.spec.rewards.waypoint
+            } else if stuck {
+                self.spec.rewards.collision_terminal
+            } else {
+                0.0
+            };
+            batch.rewards[i] += terminal as f32;
+            batch.terminated[i] = terminated;
+            batch.truncated[i] = truncated;
+            batch.collision[i] = colliding;
+            batch.nearest_target[i] = agent
+                .radar
+                .tracks
+                .iter()
+                .map(|t| t.distance)
+                .fold(f64::INFINITY, f64::min);
+            let agent = &mut self.agents[i];
+            agent.episode_return += batch.rewards[i] as f64;
+            accumulate(&mut agent.stats.terms, &batch.terms[i]);
+            if terminated || truncated {
+                let s = &mut agent.stats;
+                s.episodes += 1;
+                s.waypoints_reached += u64::from(reached);
+                s.collision_ends += u64::from(stuck && !reached);
+                s.truncations += u64::from(truncated);
+                s.length_ratio_sum += agent.steps as f64 / self.max_steps as f64;
+                s.return_sum += agent.episode_return;
+            }
+        }
+        // Autoreset: the final observations first, then the new episodes.
+        let mut reset_any = false;
+        for i in 0..n {
+            let row = &mut batch.final_observations[i * len..(i + 1) * len];
+            if batch.terminated[i] || batch.truncated[i] {
+                self.observe_agent(i, row);
+                let reached = batch.terminated[i]
+                    && self.agents[i].collision_steps <= self.spec.collision_steps;
+                if !reached {
+                    // A failed episode restarts from the previous waypoint, at rest.
+                    let p = self.agents[i].waypoint_for_restart();
+                    let heading = self.agents[i].rng.random::<f64>() * std::f64::consts::TAU;
+                    self.world
+                        .place_vessel(i, p.x, p.y, self.rest_z, heading, 0.0);
+                    self.agents[i].radar.tracks.clear();
+                    reset_any = true;
+                }
+                self.new_waypoint(i);
+            } else {
+                row.fill(0.0);
+            }
+        }
+        if reset_any {
+            self.sense(true, 0.0);
+        }
+        self.observe_all(batch);
+        Ok(())
+    }
+}
+
+impl Agent {
+    /// Where a failed episode restarts: the waypoint it was given before the current one
+    /// (open water by construction).
+    fn waypoint_for_restart(&self) -> DVec2 {
+        self.previous_waypoint
+    }
+}
+
+/// Adds every term of `b` into `a`.
+fn accumulate(a: &mut RewardTerms, b: &RewardTerms) {
+    a.r_n += b.r_n;
+    a.r_s += b.r_s;
+    a.r_d += b.r_d;
+    a.r_x += b.r_x;
+    a.r_total += b.r_total;
+    a.r_col += b.r_col;
+    a.reward += b.reward;
+    a.omega += b.omega;
+    a.u_f += b.u_f;
+    a.progress += b.progress;
+    a.h_land += b.h_land;
+    a.h_c += b.h_c;
+    a.distance_penalty += b.distance_penalty;
+    a.orbital_reward += b.orbital_reward;
+}

@@ -1,0 +1,173 @@
+//! The training scene's model: areas, agents, sensors, task constants (serde, immutable).
+
+use std::path::PathBuf;
+
+use aeolus_hull::HullForceParams;
+use aeolus_ocean::OceanParams;
+use aeolus_sensors::{RadarSpec, SonarSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::task::{ObservationSpec, RewardParams};
+use crate::world::SeaSpec;
+
+/// The training scene of section 3.A.ii: a grid of square training areas, each enclosed,
+/// with its own procedural island and its agents, on one shared ocean. Every field has a
+/// default (the paper's 4 × 4 areas of 500 m with 2 agents each).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainingSpec {
+    /// Seed of everything random: islands, spawns, waypoints (each agent draws from its own
+    /// stream, `seed` + agent index), the sea. Default 0.
+    pub seed: u64,
+    /// Areas per side of the grid. Default 4; allowed 1 to 32.
+    pub grid: usize,
+    /// Side of each square area s_e, m. Default 500; allowed [100, 10⁴].
+    pub area_size: f64,
+    /// Agents per area. Default 2; allowed 1 to 64.
+    pub agents_per_area: usize,
+    /// Vessel of every agent: a built-in name or a vessel TOML file. Default `motorboat`.
+    pub vessel: PathBuf,
+    /// The sea. Default: the TMA sea of U10 = 6 m/s.
+    pub sea: SeaSpec,
+    /// Physics time step Δt, s. Default 0.02.
+    pub dt: f64,
+    /// Physics steps per action (ML-Agents' decision period). Default 5; allowed 1 to 100.
+    pub decision_period: usize,
+    /// Grid points per side of each area's island heightmap. Default 128.
+    pub island_grid: usize,
+    /// Whether each area has an island. Default true.
+    pub islands: bool,
+    /// Distance kept from an area's walls when spawning vessels and waypoints, m.
+    /// Default 40.
+    pub spawn_margin: f64,
+    /// An episode ends when the vessel is closer than this to its waypoint, m. Default 15.
+    pub waypoint_radius: f64,
+    /// Least distance of a new waypoint from the vessel, m. Default 60.
+    pub min_waypoint_distance: f64,
+    /// An episode ends after more than this many physics steps in collision, T_Col.
+    /// Default 1500 (about 30 s).
+    pub collision_steps: u64,
+    /// Physics steps after which an episode is truncated, T_max. Default: eq. (32),
+    /// 10·s_e/(Δt·U_max).
+    pub max_steps: Option<u64>,
+    /// The sonar.
+    pub sonar: SonarSpec,
+    /// The radar.
+    pub radar: RadarSpec,
+    /// The observation.
+    pub observation: ObservationSpec,
+    /// The reward constants.
+    pub rewards: RewardParams,
+    /// Hull force model parameters.
+    pub hull_forces: HullForceParams,
+}
+
+impl Default for TrainingSpec {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            grid: 4,
+            area_size: 500.0,
+            agents_per_area: 2,
+            vessel: "motorboat".into(),
+            sea: SeaSpec::Waves(OceanParams::default()),
+            dt: 0.02,
+            decision_period: 5,
+            island_grid: 128,
+            islands: true,
+            spawn_margin: 40.0,
+            waypoint_radius: 15.0,
+            min_waypoint_distance: 60.0,
+            collision_steps: 1500,
+            max_steps: None,
+            sonar: SonarSpec {
+                // One ping per decision (every 0.1 s at the defaults), as the observations
+                // are read.
+                ping_interval: 0.1,
+                ..SonarSpec::default()
+            },
+            radar: RadarSpec::default(),
+            observation: ObservationSpec::default(),
+            rewards: RewardParams::default(),
+            hull_forces: HullForceParams::default(),
+        }
+    }
+}
+
+impl TrainingSpec {
+    /// Number of agents: grid² × agents per area.
+    pub fn agents(&self) -> usize {
+        self.grid * self.grid * self.agents_per_area
+    }
+
+    /// Checks the fields of the scene itself (the world checks the rest); the error names
+    /// the field and what is allowed.
+    pub fn validate(&self) -> Result<(), String> {
+        let bad = |f: &str, v: String, allowed: &str| {
+            Err(format!("invalid `{f}` = {v}: allowed {allowed}"))
+        };
+        if !(1..=32).contains(&self.grid) {
+            return bad("grid", self.grid.to_string(), "1 to 32 areas per side");
+        }
+        if !(1..=64).contains(&self.agents_per_area) {
+            return bad(
+                "agents_per_area",
+                self.agents_per_area.to_string(),
+                "1 to 64",
+            );
+        }
+        if !(1..=100).contains(&self.decision_period) {
+            return bad(
+                "decision_period",
+                self.decision_period.to_string(),
+                "1 to 100 steps",
+            );
+        }
+        if !(8..=1024).contains(&self.island_grid) {
+            return bad("island_grid", self.island_grid.to_string(), "8 to 1024");
+        }
+        for (f, v, lo, hi) in [
+            ("area_size", self.area_size, 100.0, 1e4),
+            ("dt", self.dt, 1e-4, 0.1),
+            ("spawn_margin", self.spawn_margin, 0.0, 0.4 * self.area_size),
+            (
+                "waypoint_radius",
+                self.waypoint_radius,
+                0.1,
+                0.25 * self.area_size,
+            ),
+            (
+                "min_waypoint_distance",
+                self.min_waypoint_distance,
+                0.0,
+                0.5 * self.area_size,
+            ),
+        ] {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                return bad(f, v.to_string(), &format!("a finite value in [{lo}, {hi}]"));
+            }
+        }
+        if self.collision_steps == 0 {
+            return bad("collision_steps", "0".into(), "at least 1 step");
+        }
+        if self.max_steps == Some(0) {
+            return bad("max_steps", "0".into(), "at least 1 step");
+        }
+        self.sonar.validate("sonar").map_err(|e| e.to_string())?;
+        self.radar.validate("radar").map_err(|e| e.to_string())?;
+        if self.observation.max_tracks > 64 {
+            return bad(
+                "observation.max_tracks",
+                self.observation.max_tracks.to_string(),
+                "0 to 64",
+            );
+        }
+        Ok(())
+    }
+
+    /// T_max of eq. (32), physics steps: 10·s_e/(Δt·U_max), unless `max_steps` is set.
+    pub fn episode_steps(&self, max_speed: f64) -> u64 {
+        self.max_steps
+            .unwrap_or_else(|| (10.0 * self.area_size / (self.dt * max_speed)).round() as u64)
+    }
+}

@@ -1,0 +1,175 @@
+//! The batched training scene: determinism, episode ends and restarts, bad actions.
+
+use std::path::Path;
+
+use aeolus_sim::training::{StepBatch, TrainingScene, TrainingSpec};
+use aeolus_sim::world::SeaSpec;
+use glam::DVec2;
+
+fn small(seed: u64) -> TrainingSpec {
+    TrainingSpec {
+        seed,
+        grid: 2,
+        agents_per_area: 2,
+        ..TrainingSpec::default()
+    }
+}
+
+/// Steps `scene` `steps` times with a fixed policy (turn gently, 70 % thrust, a different
+/// helm per agent) and returns every observation and reward, concatenated.
+fn rollout(scene: &mut TrainingScene, steps: usize) -> (Vec<f32>, Vec<f32>) {
+    let mut batch = scene.new_batch();
+    let (mut obs, mut rewards) = (Vec::new(), Vec::new());
+    let actions: Vec<[f64; 2]> = (0..scene.len())
+        .map(|i| [0.7, 0.1 * i as f64 - 0.3])
+        .collect();
+    for _ in 0..steps {
+        scene.step(&actions, &mut batch).unwrap();
+        obs.extend_from_slice(&batch.observations);
+        rewards.extend_from_slice(&batch.rewards);
+    }
+    (obs, rewards)
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn the_same_seed_gives_the_same_scene_whatever_the_thread_count() {
+    let run = |seed: u64, threads: usize| {
+        in_pool(threads, || {
+            let mut scene = TrainingScene::new(&small(seed), Path::new(".")).unwrap();
+            rollout(&mut scene, 40)
+        })
+    };
+    let a = run(3, 1);
+    let b = run(3, 2);
+    assert!(a.0 == b.0 && a.1 == b.1, "1 and 2 threads differ");
+    let c = run(4, 2);
+    assert!(a.0 != c.0, "another seed gave the same observations");
+}
+
+#[test]
+fn observations_stay_inside_the_layout_bounds() {
+    let spec = small(1);
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let (low, high) = scene.layout.bounds(&spec.observation);
+    let len = scene.layout.len;
+    let (obs, rewards) = rollout(&mut scene, 30);
+    for (k, v) in obs.iter().enumerate() {
+        assert!(
+            v.is_finite() && *v >= low[k % len] && *v <= high[k % len],
+            "index {}: {v}",
+            k % len
+        );
+    }
+    assert!(rewards.iter().all(|r| r.is_finite()));
+}
+
+fn calm_single() -> TrainingSpec {
+    TrainingSpec {
+        grid: 1,
+        agents_per_area: 1,
+        islands: false,
+        sea: SeaSpec::default(),
+        ..TrainingSpec::default()
+    }
+}
+
+#[test]
+fn reaching_the_waypoint_ends_the_episode_with_its_reward_and_draws_a_new_one() {
+    let mut scene = TrainingScene::new(&calm_single(), Path::new(".")).unwrap();
+    let here = scene.world.centre_of_gravity(0).truncate();
+    scene.agents[0].waypoint = here + DVec2::new(3.0, 0.0);
+    let mut batch: StepBatch = scene.new_batch();
+    scene.step(&[[0.0, 0.0]], &mut batch).unwrap();
+    assert!(batch.terminated[0] && !batch.truncated[0]);
+    // r_WP = 3 on top of the step's small shaping rewards.
+    assert!((batch.rewards[0] - 3.0).abs() < 0.1, "{}", batch.rewards[0]);
+    assert_eq!(scene.agents[0].stats.waypoints_reached, 1);
+    // A new waypoint at least 60 m away, and the final observation of the old episode
+    // (distance ratio 3 m / 15 m, as the initial distance is at least the radius).
+    let a = &scene.agents[0];
+    assert!(a.waypoint.distance(here) >= 60.0 - 1.0);
+    let d = scene.layout.slice("o_wp.distance").unwrap().start;
+    assert!(batch.final_observations[d] < 0.3);
+    assert!(batch.observations[d] > 0.9);
+}
+
+#[test]
+fn an_episode_is_truncated_at_its_step_limit() {
+    let spec = TrainingSpec {
+        max_steps: Some(10),
+        ..calm_single()
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let mut batch = scene.new_batch();
+    scene.step(&[[0.0, 0.0]], &mut batch).unwrap();
+    assert!(!batch.truncated[0] && !batch.terminated[0]);
+    scene.step(&[[0.0, 0.0]], &mut batch).unwrap();
+    assert!(batch.truncated[0] && !batch.terminated[0]);
+    assert_eq!(scene.agents[0].stats.truncations, 1);
+    assert_eq!(scene.agents[0].steps, 0, "a new episode began");
+}
+
+#[test]
+fn too_long_in_collision_ends_the_episode_and_restarts_at_the_previous_waypoint() {
+    let spec = TrainingSpec {
+        collision_steps: 3,
+        ..calm_single()
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    // Into the west wall (x = −250 m).
+    let z = scene.world.body_state(0).position.z;
+    scene.world.place_vessel(0, -250.0, 0.0, z, 0.0, 0.0);
+    let restart = scene.agents[0].previous_waypoint;
+    let mut batch = scene.new_batch();
+    scene.step(&[[0.0, 0.0]], &mut batch).unwrap();
+    assert!(batch.collision[0], "no contact with the wall");
+    assert!(batch.terminated[0]);
+    // Every step in collision pays r_Col = −0.25, and the end r_Col,τ = −3.
+    assert!(
+        (batch.rewards[0] - (5.0 * -0.25 - 3.0)).abs() < 1e-4,
+        "{}",
+        batch.rewards[0]
+    );
+    assert_eq!(scene.agents[0].stats.collision_ends, 1);
+    let now = scene.world.centre_of_gravity(0).truncate();
+    assert!(
+        now.distance(restart) < 3.0,
+        "restarted at {now}, not {restart}"
+    );
+}
+
+#[test]
+fn bad_actions_are_refused_with_the_agent_named() {
+    let mut scene = TrainingScene::new(&calm_single(), Path::new(".")).unwrap();
+    let mut batch = scene.new_batch();
+    let err = scene.step(&[[f64::NAN, 0.0]], &mut batch).unwrap_err();
+    assert!(err.contains("agent 0") && err.contains("thrust"), "{err}");
+    let err = scene.step(&[[0.0, 1.5]], &mut batch).unwrap_err();
+    assert!(err.contains("yaw"), "{err}");
+    let err = scene.step(&[], &mut batch).unwrap_err();
+    assert!(err.contains("0 actions for 1 agents"), "{err}");
+    assert_eq!(scene.world.steps, 0, "nothing was stepped");
+}
+
+#[test]
+fn bad_scene_parameters_name_their_field() {
+    let bad = TrainingSpec {
+        grid: 0,
+        ..TrainingSpec::default()
+    };
+    assert!(
+        TrainingScene::new(&bad, Path::new("."))
+            .unwrap_err()
+            .contains("`grid`")
+    );
+    let bad: Result<TrainingSpec, _> = toml::from_str("grid = 2\nagents = 3");
+    assert!(bad.unwrap_err().to_string().contains("agents"));
+}
