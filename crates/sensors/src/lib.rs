@@ -3,8 +3,10 @@
 //! What an agent perceives, as section 3.D of the Aeolus Ocean paper defines it: a sonar-like
 //! ray fan for static obstacles (eq. 44, 46) and a rotating radar-like beam with a track
 //! cache for other vessels (eq. 45, 47), cast against parry shapes — the terrain
-//! heightfields and the vessels' colliders — through a borrowed [`SensorScene`] view. It sees
-//! no rigid-body engine and no Python.
+//! heightfields and the vessels' colliders — through a borrowed [`SensorScene`] view; and a
+//! forward camera whose phenomenological [`Detector`] reports boxes that depend on range,
+//! apparent size and the [`Weather`], fused back into the radar's tracks by a ray through
+//! each box. It sees no rigid-body engine and no Python.
 //!
 //! ```
 //! use aeolus_sensors::{Obstacle, SensorScene, SonarSpec, sonar_scan};
@@ -30,12 +32,19 @@
 
 #![warn(missing_docs)]
 
+mod camera;
 mod error;
 mod radar;
 mod scene;
 mod sonar;
+mod weather;
 
+pub use camera::{
+    CameraPose, CameraSpec, Detection, Detector, PhenomenologicalDetector, VisibleVessel,
+    fuse_detections, visible_vessels,
+};
 pub use error::SensorError;
 pub use radar::{RadarMode, RadarSpec, RadarState, Track, radar_step};
 pub use scene::{Obstacle, SensorScene, VesselTarget};
 pub use sonar::{SonarReturn, SonarSpec, sonar_scan};
+pub use weather::Weather;

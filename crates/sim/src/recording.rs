@@ -62,6 +62,8 @@ pub struct VesselRecord {
 
 const STATE_SCHEMA: &str = r#"{"type":"object","properties":{"time_s":{"type":"number"},"position_m":{"type":"array","items":{"type":"number"}},"speed_m_s":{"type":"number"},"heading_deg":{"type":"number"},"roll_deg":{"type":"number"},"pitch_deg":{"type":"number"},"heave_m":{"type":"number"},"thrust":{"type":"number"},"steering":{"type":"number"},"collision":{"type":"boolean"}}}"#;
 
+const DETECTIONS_SCHEMA: &str = r#"{"type":"object","properties":{"time_s":{"type":"number"},"detections":{"type":"array","items":{"type":"object","properties":{"agent":{"type":"integer"},"target":{"type":"integer"},"bbox":{"type":"array","items":{"type":"number"}},"confidence":{"type":"number"}}}}}}"#;
+
 /// An open recording. Dropping it finishes the file (so an error or an interrupted run
 /// still leaves a readable MCAP); [`Recorder::finish`] does so and reports errors.
 pub struct Recorder {
@@ -71,7 +73,8 @@ pub struct Recorder {
     scene: Channel<SceneUpdate>,
     ocean: Channel<SceneUpdate>,
     states: Vec<Arc<RawChannel>>,
-    _context: Arc<Context>,
+    sensors: Option<(Channel<SceneUpdate>, Arc<RawChannel>)>,
+    context: Arc<Context>,
     frames: u64,
 }
 
@@ -88,7 +91,7 @@ fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
-fn stamp(t: f64) -> Option<Timestamp> {
+pub(crate) fn stamp(t: f64) -> Option<Timestamp> {
     let ns = nanos(t);
     Some(Timestamp::new(
         (ns / 1_000_000_000) as u32,
@@ -96,7 +99,7 @@ fn stamp(t: f64) -> Option<Timestamp> {
     ))
 }
 
-fn point(v: DVec3) -> Point3 {
+pub(crate) fn point(v: DVec3) -> Point3 {
     Point3 {
         x: v.x,
         y: v.y,
@@ -104,11 +107,11 @@ fn point(v: DVec3) -> Point3 {
     }
 }
 
-fn colour(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
+pub(crate) fn colour(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
     Some(Color { r, g, b, a })
 }
 
-fn identity() -> Option<Pose> {
+pub(crate) fn identity() -> Option<Pose> {
     Some(Pose {
         position: Some(Vector3 {
             x: 0.0,
@@ -175,7 +178,8 @@ impl Recorder {
             scene,
             ocean,
             states,
-            _context: context,
+            sensors: None,
+            context,
             frames: 0,
         };
         rec.write_static_scene(world);
@@ -363,6 +367,43 @@ impl Recorder {
                 }],
                 ..Default::default()
             }],
+        }
+    }
+
+    /// Adds the sensor topics: `/sensors` (a scene update of sonar rays, radar tracks and
+    /// waypoints, built by the caller) and `/detections` (JSON camera detections).
+    pub fn enable_sensors(&mut self) -> Result<(), RecordingError> {
+        let scene = self
+            .context
+            .channel_builder("/sensors")
+            .build::<SceneUpdate>();
+        let detections = self
+            .context
+            .channel_builder("/detections")
+            .message_encoding("json")
+            .schema(Schema::new(
+                "aeolus.Detections",
+                "jsonschema",
+                DETECTIONS_SCHEMA.as_bytes().to_vec(),
+            ))
+            .build_raw()
+            .map_err(|e| RecordingError::Io {
+                path: self.path.clone(),
+                reason: e.to_string(),
+            })?;
+        self.sensors = Some((scene, detections));
+        Ok(())
+    }
+
+    /// Logs a sensor scene update and the camera detections (a JSON value) at time `t`, s;
+    /// nothing unless [`Recorder::enable_sensors`] was called.
+    pub fn record_sensors(&self, t: f64, update: &SceneUpdate, detections: &serde_json::Value) {
+        if let Some((scene, channel)) = &self.sensors {
+            let ns = nanos(t);
+            scene.log_with_time(update, ns);
+            if let Ok(json) = serde_json::to_vec(detections) {
+                channel.log_with_meta(&json, foxglove::PartialMetadata { log_time: Some(ns) });
+            }
         }
     }
 

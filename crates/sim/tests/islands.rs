@@ -81,6 +81,7 @@ fn a_vessel_driven_ashore_collides_and_does_not_tunnel() {
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
         walls: Vec::new(),
+        weather: Default::default(),
         islands: vec![spec_island],
         recording: Default::default(),
         vessels: vec![VesselEntry {
@@ -138,6 +139,7 @@ fn waypoints_on_land_are_rejected() {
         sea: SeaSpec::default(),
         hull_forces: Default::default(),
         walls: Vec::new(),
+        weather: Default::default(),
         islands: vec![island(2)],
         recording: Default::default(),
         vessels: vec![VesselEntry {

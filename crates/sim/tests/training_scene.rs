@@ -173,3 +173,53 @@ fn bad_scene_parameters_name_their_field() {
     let bad: Result<TrainingSpec, _> = toml::from_str("grid = 2\nagents = 3");
     assert!(bad.unwrap_err().to_string().contains("agents"));
 }
+
+#[test]
+fn a_camera_fuses_detections_into_the_tracks_where_the_radar_sees_nothing() {
+    use aeolus_sensors::{CameraSpec, RadarSpec};
+    let run = |camera: Option<CameraSpec>| {
+        let spec = TrainingSpec {
+            grid: 1,
+            agents_per_area: 2,
+            islands: false,
+            sea: SeaSpec::default(),
+            // A radar that reaches 1 m sees no one.
+            radar: RadarSpec {
+                range: 1.0,
+                ..RadarSpec::default()
+            },
+            camera,
+            ..TrainingSpec::default()
+        };
+        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+        // Agent 1 broadside 40 m ahead of agent 0 (its 1.4 m hull 22 px tall in the image;
+        // at 80 m it would be 11 px, below the detector's half-confidence size).
+        let z = scene.world.body_state(0).position.z;
+        scene.world.place_vessel(0, -50.0, 0.0, z, 0.0, 0.0);
+        scene
+            .world
+            .place_vessel(1, -10.0, 0.0, z, std::f64::consts::FRAC_PI_2, 0.0);
+        let mut batch = scene.new_batch();
+        scene.step(&[[0.0, 0.0], [0.0, 0.0]], &mut batch).unwrap();
+        (
+            scene.agents[0].radar.tracks.clone(),
+            scene.agents[0].detections.clone(),
+        )
+    };
+    let (tracks, detections) = run(None);
+    assert!(tracks.is_empty() && detections.is_empty());
+    let (tracks, detections) = run(Some(CameraSpec::default()));
+    assert_eq!(detections.len(), 1);
+    assert_eq!(detections[0].target, 1);
+    assert_eq!(tracks.len(), 1);
+    // The ray through the box centre meets agent 1's near side, about 40 m minus half its
+    // beam from agent 0's centre of gravity.
+    assert!(
+        (tracks[0].distance - 38.7).abs() < 1.5,
+        "{}",
+        tracks[0].distance
+    );
+    assert!(tracks[0].bearing.abs() < 0.02);
+    // Seeded: the same detections again.
+    assert_eq!(run(Some(CameraSpec::default())).1, detections);
+}

@@ -101,6 +101,7 @@ fn train_scene(b: TrainSceneBench) -> Result<(), String> {
         seed: None,
         threads: b.threads,
         quiet: true,
+        out: None,
     };
     let (scene, wall) = run_scene(&args, false)?;
     let physics_steps = b.steps * scene.spec.decision_period as u64;

@@ -5,6 +5,8 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use aeolus_sim::recording::Recorder;
+use aeolus_sim::training::recording::{detections_json, sensor_update};
 use aeolus_sim::training::{TrainingScene, TrainingSpec};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -43,6 +45,9 @@ pub struct TrainSceneArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Record the run (every decision) with the sensors to this MCAP file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 fn load(config: Option<&Path>) -> Result<TrainingSpec, String> {
@@ -92,6 +97,14 @@ pub fn run_scene(
     };
     pool.install(|| {
         let mut scene = TrainingScene::new(&spec, &base)?;
+        let mut recorder = match &args.out {
+            Some(path) => {
+                let mut r = Recorder::create(path, &scene.world).map_err(|e| e.to_string())?;
+                r.enable_sensors().map_err(|e| e.to_string())?;
+                Some(r)
+            }
+            None => None,
+        };
         let mut batch = scene.new_batch();
         scene.observe_all(&mut batch);
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -112,9 +125,24 @@ pub fn run_scene(
                 };
             }
             scene.step(&actions, &mut batch)?;
+            if let Some(r) = &mut recorder {
+                r.record(&scene.world);
+                r.record_sensors(
+                    scene.world.time,
+                    &sensor_update(&scene),
+                    &detections_json(&scene),
+                );
+            }
             bar.inc(1);
         }
         bar.finish_and_clear();
+        if let Some(r) = recorder {
+            let frames = r.frames();
+            r.finish().map_err(|e| e.to_string())?;
+            if let Some(p) = &args.out {
+                eprintln!("recorded {frames} decisions to {}", p.display());
+            }
+        }
         Ok((scene, start.elapsed().as_secs_f64()))
     })
 }

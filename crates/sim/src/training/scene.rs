@@ -4,7 +4,10 @@
 use std::path::Path;
 
 use aeolus_hull::Action;
-use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
+use aeolus_sensors::{
+    CameraPose, Detection, Detector, RadarState, SonarReturn, VisibleVessel, fuse_detections,
+    radar_step, sonar_scan, visible_vessels,
+};
 use glam::{DVec2, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -40,6 +43,13 @@ pub struct Agent {
     pub since_ping: f64,
     /// The radar and its tracks.
     pub radar: RadarState,
+    /// The camera's last detections (empty without a camera).
+    pub detections: Vec<Detection>,
+    /// The detector's noise stream (ChaCha8, stream = agents + agent index), apart from
+    /// `rng` so that fitting a camera does not change the waypoints.
+    pub detector_rng: ChaCha8Rng,
+    /// Scratch: the vessels in view.
+    visible: Vec<VisibleVessel>,
     /// Sum of the rewards of this episode.
     pub episode_return: f64,
     /// What the agent has done so far.
@@ -188,6 +198,7 @@ impl TrainingScene {
             recording: Default::default(),
             islands,
             walls,
+            weather: spec.weather,
             vessels: Vec::new(),
         };
         let probe = {
@@ -250,7 +261,12 @@ impl TrainingScene {
                 waypoints: Vec::new(),
             });
             let beam = rng.random::<f64>() * std::f64::consts::TAU;
+            let mut detector_rng = ChaCha8Rng::seed_from_u64(spec.seed);
+            detector_rng.set_stream((n + i) as u64);
             agents.push(Agent {
+                detections: Vec::new(),
+                detector_rng,
+                visible: Vec::new(),
                 area,
                 rng,
                 waypoint: start,
@@ -337,6 +353,8 @@ impl TrainingScene {
     fn sense(&mut self, force: bool, dt: f64) {
         let scene = self.world.sensor_scene();
         let (sonar, radar) = (&self.spec.sonar, &self.spec.radar);
+        let (camera, detector, weather) =
+            (&self.spec.camera, &self.spec.detector, &self.spec.weather);
         self.agents
             .par_iter_mut()
             .enumerate()
@@ -348,6 +366,26 @@ impl TrainingScene {
                     agent.since_ping = 0.0;
                 }
                 radar_step(radar, &mut agent.radar, &scene, i, dt);
+                if let Some(camera) = camera {
+                    let me = &scene.vessels[i];
+                    let pose = CameraPose::mounted(camera, me.position, me.heading);
+                    visible_vessels(camera, &pose, &scene, i, &mut agent.visible);
+                    detector.detect(
+                        camera,
+                        weather,
+                        &agent.visible,
+                        &mut agent.detector_rng,
+                        &mut agent.detections,
+                    );
+                    fuse_detections(
+                        camera,
+                        &pose,
+                        &agent.detections,
+                        &scene,
+                        i,
+                        &mut agent.radar,
+                    );
+                }
             });
     }
 

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use aeolus_hull::HullForceParams;
 use aeolus_ocean::OceanParams;
-use aeolus_sensors::{RadarSpec, SonarSpec};
+use aeolus_sensors::{CameraSpec, PhenomenologicalDetector, RadarSpec, SonarSpec, Weather};
 use serde::{Deserialize, Serialize};
 
 use crate::task::{ObservationSpec, RewardParams};
@@ -54,6 +54,14 @@ pub struct TrainingSpec {
     pub sonar: SonarSpec,
     /// The radar.
     pub radar: RadarSpec,
+    /// A forward camera with the phenomenological detector on every agent, its detections
+    /// fused into the radar tracks each decision. Default none (the paper fits the camera
+    /// to the EGO vessel only, outside training).
+    pub camera: Option<CameraSpec>,
+    /// The camera's detector.
+    pub detector: PhenomenologicalDetector,
+    /// Fog, precipitation, clouds and time of day (for the camera).
+    pub weather: Weather,
     /// The observation.
     pub observation: ObservationSpec,
     /// The reward constants.
@@ -87,6 +95,9 @@ impl Default for TrainingSpec {
                 ..SonarSpec::default()
             },
             radar: RadarSpec::default(),
+            camera: None,
+            detector: PhenomenologicalDetector::default(),
+            weather: Weather::default(),
             observation: ObservationSpec::default(),
             rewards: RewardParams::default(),
             hull_forces: HullForceParams::default(),
@@ -155,6 +166,12 @@ impl TrainingSpec {
         }
         self.sonar.validate("sonar").map_err(|e| e.to_string())?;
         self.radar.validate("radar").map_err(|e| e.to_string())?;
+        if let Some(c) = &self.camera {
+            c.validate("camera").map_err(|e| e.to_string())?;
+        }
+        self.weather
+            .validate("weather")
+            .map_err(|e| e.to_string())?;
         if self.observation.max_tracks > 64 {
             return bad(
                 "observation.max_tracks",

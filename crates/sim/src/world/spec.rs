@@ -103,6 +103,10 @@ pub struct ScenarioSpec {
     /// Straight walls (the enclosures of the training areas, breakwaters). Default none.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    /// Fog, precipitation, clouds and time of day, for cameras (and rendering). Default a
+    /// clear noon.
+    #[serde(default)]
+    pub weather: aeolus_sensors::Weather,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
 }
@@ -125,6 +129,7 @@ impl ScenarioSpec {
             recording: RecordingSpec::default(),
             islands: Vec::new(),
             walls: Vec::new(),
+            weather: Default::default(),
             vessels: vec![VesselEntry {
                 name: vessel.to_owned(),
                 vessel: vessel.into(),

@@ -1,0 +1,91 @@
+//! End-to-end tests of `aeolus train-scene`: statistics, a recording with the sensors, and
+//! errors.
+
+use std::process::Command;
+
+fn aeolus(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_aeolus"))
+        .args(args)
+        .output()
+        .expect("the aeolus binary runs")
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("aeolus-cli-train-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn a_small_scene_runs_records_its_sensors_and_reports_every_agent() {
+    let config = temp("small.toml");
+    std::fs::write(&config, "grid = 2\nagents_per_area = 1\n[camera]\n").unwrap();
+    let mcap_path = temp("scene.mcap");
+    let out = aeolus(&[
+        "train-scene",
+        "--config",
+        config.to_str().unwrap(),
+        "--steps",
+        "20",
+        "--policy",
+        "random",
+        "--threads",
+        "1",
+        "--quiet",
+        "--out",
+        mcap_path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["agents"], 4);
+    assert_eq!(v["physics_steps"], 100);
+    assert_eq!(v["observation_length"], 3 + 5 * 50 + 4 * 8);
+    let agents = v["per_agent"].as_array().unwrap();
+    assert_eq!(agents.len(), 4);
+    for a in agents {
+        for key in [
+            "episodes",
+            "waypoints_reached",
+            "collision_ends",
+            "truncations",
+        ] {
+            assert!(a[key].is_u64(), "{key}: {a}");
+        }
+        assert!(
+            a["mean_reward_per_step"]["reward"]
+                .as_f64()
+                .unwrap()
+                .is_finite()
+        );
+    }
+    // The recording: one sensor update and one detections message per decision, with the
+    // world's transforms.
+    let bytes = std::fs::read(&mcap_path).unwrap();
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        *counts.entry(m.unwrap().channel.topic.clone()).or_default() += 1;
+    }
+    assert_eq!(counts.get("/sensors"), Some(&20), "{counts:?}");
+    assert_eq!(counts.get("/detections"), Some(&20), "{counts:?}");
+    assert_eq!(counts.get("/tf"), Some(&20), "{counts:?}");
+}
+
+#[test]
+fn a_bad_configuration_names_the_key() {
+    let config = temp("bad.toml");
+    std::fs::write(&config, "grid = 2\nareas = 3\n").unwrap();
+    let out = aeolus(&[
+        "train-scene",
+        "--config",
+        config.to_str().unwrap(),
+        "--steps",
+        "1",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("areas") && err.contains("bad.toml"), "{err}");
+}
