@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace on a fresh machine: formatting, lints, the Rust tests
-# (optimised: the statistical ocean tests synthesise many seas) and a smoke run of each
-# criterion bench. It installs what it needs itself.
+# (optimised: the statistical ocean tests synthesise many seas), a smoke run of each
+# criterion bench, and the Python package: its wheel built with maturin in a virtual
+# environment and its pytest suite. It installs what it needs itself.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,5 +40,38 @@ read -r passed failed < <(awk '/^test result:/ {
     for (i = 1; i < NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i }
 } END { print p + 0, f + 0 }' "$log")
 rm -f "$log"
+
+step "python: a virtual environment with maturin, pytest, Gymnasium and PettingZoo"
+venv=target/pyenv
+python=${PYTHON:-python3}
+if [ ! -x "$venv/bin/python" ]; then
+    if ! "$python" -m venv "$venv"; then
+        # Debian's python3 ships venv separately.
+        if command -v apt-get >/dev/null 2>&1; then
+            apt-get update -qq && apt-get install -y -qq python3-venv python3-dev
+        fi
+        "$python" -m venv "$venv"
+    fi
+fi
+"$venv/bin/python" -m pip install -q "maturin>=1.16,<1.17" "pytest>=7" "gymnasium>=1.0,<2" \
+    "pettingzoo>=1.24" "numpy>=1.24"
+
+step "python: build the wheel (maturin) and install it"
+rm -rf target/wheels
+"$venv/bin/maturin" build --release -m crates/pyaeolus/Cargo.toml -i "$venv/bin/python" -o target/wheels
+"$venv/bin/python" -m pip install -q --force-reinstall target/wheels/aeolus-*.whl
+
+step "python: pytest"
+log=$(mktemp)
+set +e
+# From outside the source tree, so that the installed package is what is imported.
+(cd target && "$OLDPWD/$venv/bin/python" -m pytest -q -p no:cacheprovider "$OLDPWD/crates/pyaeolus/tests") 2>&1 | tee "$log"
+py_status=${PIPESTATUS[0]}
+set -e
+py_passed=$(grep -Eo '[0-9]+ passed' "$log" | tail -1 | grep -Eo '[0-9]+' || echo 0)
+py_failed=$(grep -Eo '[0-9]+ (failed|error)' "$log" | awk '{s += $1} END {print s + 0}')
+rm -f "$log"
 printf '\nrust: %s passed, %s failed\n' "$passed" "$failed"
-exit "$status"
+printf 'python: %s passed, %s failed\n' "$py_passed" "$py_failed"
+if [ "$status" -ne 0 ]; then exit "$status"; fi
+exit "$py_status"

@@ -248,14 +248,25 @@ impl HullForces {
         let w_unit = wind.unit();
         let current = w_unit * (params.current_factor * wind.speed);
         // Eq. (36): one Reynolds number per vessel, from its axial length and a flow speed.
-        // The paper takes the vessel's speed |U|; a hull that turns, heaves or rolls on the
-        // spot would then get Re → 0 and the Stokes branch of C_D ∝ 1/Re, multiplied by
-        // the facets' |V|² from the rotation, would blow up. The flow speed used here is
-        // max(|U|, |Ω|·L/2), the largest speed of the hull through the water to first order.
-        let speed = state
-            .linear_velocity
+        // The paper takes the vessel's speed |U|. A hull at rest in waves would then get
+        // Re = 0 and the Stokes branch of C_D ∝ 1/Re, multiplied by the facets' |V|² from
+        // the orbital motion, would explode (10¹⁰ N on a 3.5 t boat); one that turns,
+        // heaves or rolls on the spot likewise. The flow speed used here is the largest of
+        // the speed through the (mean) water, |U − ū_water|, and |Ω|·L/2, and at least
+        // 1 mm/s, below which any drag ∝ |V|² is negligible.
+        let mean_water = if self.water.is_empty() {
+            DVec3::ZERO
+        } else {
+            self.water
+                .iter()
+                .map(|w| DVec3::from_array(w.velocity))
+                .sum::<DVec3>()
+                / self.water.len() as f64
+        } + current;
+        let speed = (state.linear_velocity - mean_water)
             .length()
-            .max(state.angular_velocity.length() * 0.5 * length);
+            .max(state.angular_velocity.length() * 0.5 * length)
+            .max(1e-3);
         let re = rho * speed * length / params.water_viscosity;
         let c_d = params.drag_scale * params.drag_curve.at(re);
         let c_f = ittc_1957(re);

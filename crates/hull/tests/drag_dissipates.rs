@@ -160,3 +160,45 @@ fn coefficient_curves_match_published_values() {
     assert!(morrison_sphere(1e6) < 0.2);
     assert!((morrison_sphere(1e8) - 0.25).abs() < 0.01);
 }
+
+#[test]
+fn a_hull_at_rest_in_waves_feels_forces_of_the_order_of_its_weight() {
+    // At rest the vessel's own speed is zero; the water still moves past it. A Reynolds
+    // number from the vessel's speed alone put C_D on its Stokes branch (24/Re → 10⁷) and
+    // the orbital flow made 10¹⁰ N of it.
+    let mut ocean = aeolus_ocean::Ocean::new(&aeolus_ocean::OceanParams {
+        seed: 1,
+        ..Default::default()
+    })
+    .unwrap();
+    ocean.update(0.0);
+    let mesh = boat();
+    let weight = 3500.0 * 9.81;
+    for (k, (x, y)) in [(-290.9, -426.2), (10.0, 20.0), (133.0, -7.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let state = BodyState {
+            position: DVec3::new(x, y, -0.5),
+            orientation: DQuat::from_rotation_z(k as f64 * 1.3),
+            linear_velocity: DVec3::ZERO,
+            angular_velocity: DVec3::ZERO,
+        };
+        let w = HullForces::new().compute(
+            &mesh,
+            COG,
+            8.0,
+            &state,
+            &ocean,
+            &Wind {
+                speed: 6.0,
+                direction: 0.0,
+            },
+            &HullForceParams::default(),
+        );
+        // The hydrodynamic (non-hydrostatic) part: a fraction of the weight.
+        let dynamic = w.pressure_drag.force + w.friction.force;
+        assert!(dynamic.length() < 0.2 * weight, "{k}: {dynamic} N");
+        assert!(w.total.is_finite());
+    }
+}

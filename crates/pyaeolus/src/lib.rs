@@ -1,10 +1,208 @@
 //! # aeolus (Python package)
 //!
-//! The pyo3 bindings that make the `aeolus` Python package: Gymnasium and PettingZoo
-//! environments over the Rust training scene, stepped with the GIL released into zero-copy
-//! NumPy buffers. The Rust core crates know nothing of Python; this crate only converts and
-//! delegates. It is not a default workspace member, so `cargo test` never needs Python.
+//! The pyo3 bindings that make the `aeolus` Python package: the training scene of
+//! `aeolus-sim`, stepped with the GIL released, its results handed to NumPy. The Rust core
+//! crates know nothing of Python; this crate only converts and delegates. It is not a
+//! default workspace member, so `cargo test` never needs Python.
 //!
-//! This crate is laid down with the workspace; its contents arrive with the Python issue.
+//! The Python side (`python/aeolus`) builds Gymnasium and PettingZoo environments on
+//! [`Scene`].
 
 #![warn(missing_docs)]
+// pyo3's macros expand to code that these lints flag.
+#![allow(clippy::useless_conversion, unsafe_op_in_unsafe_fn)]
+
+use std::path::{Path, PathBuf};
+
+use aeolus_sim::task::RewardTerms;
+use aeolus_sim::training::{StepBatch, TrainingScene, TrainingSpec};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A batched training scene: every agent of a grid of training areas (see
+/// `aeolus_sim::training`).
+#[pyclass(name = "Scene", module = "aeolus._aeolus")]
+#[derive(Debug)]
+pub struct Scene {
+    scene: TrainingScene,
+    batch: StepBatch,
+    base: PathBuf,
+}
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn build(spec: &TrainingSpec, base: &Path) -> PyResult<(TrainingScene, StepBatch)> {
+    let scene = TrainingScene::new(spec, base).map_err(value_error)?;
+    let mut batch = scene.new_batch();
+    scene.observe_all(&mut batch);
+    Ok((scene, batch))
+}
+
+#[pymethods]
+impl Scene {
+    /// A scene from a JSON object of `TrainingSpec` fields (every key optional; unknown
+    /// keys are errors); vessel files are looked up relative to `base`.
+    #[new]
+    #[pyo3(signature = (config_json = "{}", base = "."))]
+    fn new(config_json: &str, base: &str) -> PyResult<Self> {
+        let spec: TrainingSpec = serde_json::from_str(config_json)
+            .map_err(|e| value_error(format!("invalid configuration: {e}")))?;
+        let base = PathBuf::from(base);
+        let (scene, batch) = build(&spec, &base)?;
+        Ok(Self { scene, batch, base })
+    }
+
+    /// Number of agents.
+    #[getter]
+    fn num_agents(&self) -> usize {
+        self.scene.len()
+    }
+
+    /// Length of one observation.
+    #[getter]
+    fn observation_length(&self) -> usize {
+        self.scene.layout.len
+    }
+
+    /// The observation layout (version, slices with names, offsets and bounds) as JSON.
+    fn layout_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.scene.layout).map_err(value_error)
+    }
+
+    /// The scene's whole configuration, defaults filled in, as JSON.
+    fn config_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.scene.spec).map_err(value_error)
+    }
+
+    /// Elementwise observation bounds (low, high), float32 arrays of the observation's
+    /// length.
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+        let (low, high) = self.scene.layout.bounds(&self.scene.spec.observation);
+        (PyArray1::from_vec(py, low), PyArray1::from_vec(py, high))
+    }
+
+    /// Names of the reward terms reported by `step`.
+    #[staticmethod]
+    fn reward_terms() -> Vec<&'static str> {
+        RewardTerms::NAMES.to_vec()
+    }
+
+    /// Rebuilds the scene from its configuration with `seed` (the configuration's own when
+    /// None) and returns the first observations, float32 (agents, observation length).
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let mut spec = self.scene.spec.clone();
+        if let Some(s) = seed {
+            spec.seed = s;
+        }
+        let base = self.base.clone();
+        let (scene, batch) = py.detach(|| build(&spec, &base))?;
+        self.scene = scene;
+        self.batch = batch;
+        self.observations(py)
+    }
+
+    /// The current observations, float32 (agents, observation length).
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let (n, len) = (self.scene.len(), self.scene.layout.len);
+        PyArray1::from_slice(py, &self.batch.observations)
+            .reshape([n, len])
+            .map_err(value_error)
+    }
+
+    /// One decision of every agent. `actions`: float64 (agents, 2), [thrust, yaw] in
+    /// [−1, 1]. Returns a dict: `observations` float32 (agents, length) — of the new episode
+    /// where one ended —, `rewards` float32 (agents,), `terminated` and `truncated` bool
+    /// (agents,), `final_observations` float32 (agents, length) (zeros where no episode
+    /// ended), `collision` bool, `nearest_target_m` float64 (∞ without tracks), and
+    /// `terms`: a dict of float64 (agents,) arrays, one per reward term, summed over the
+    /// decision. The GIL is released while the scene steps.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.scene.len();
+        let a = actions.as_array();
+        if a.shape() != [n, 2] {
+            return Err(value_error(format!(
+                "actions of shape {:?}: expected ({n}, 2), one [thrust, yaw] per agent",
+                a.shape()
+            )));
+        }
+        let parsed: Vec<[f64; 2]> = a.outer_iter().map(|row| [row[0], row[1]]).collect();
+        let (scene, batch) = (&mut self.scene, &mut self.batch);
+        py.detach(|| scene.step(&parsed, batch))
+            .map_err(value_error)?;
+        let len = self.scene.layout.len;
+        let b = &self.batch;
+        let out = PyDict::new(py);
+        out.set_item(
+            "observations",
+            PyArray1::from_slice(py, &b.observations).reshape([n, len])?,
+        )?;
+        out.set_item("rewards", PyArray1::from_slice(py, &b.rewards))?;
+        out.set_item("terminated", PyArray1::from_slice(py, &b.terminated))?;
+        out.set_item("truncated", PyArray1::from_slice(py, &b.truncated))?;
+        out.set_item(
+            "final_observations",
+            PyArray1::from_slice(py, &b.final_observations).reshape([n, len])?,
+        )?;
+        out.set_item("collision", PyArray1::from_slice(py, &b.collision))?;
+        out.set_item(
+            "nearest_target_m",
+            PyArray1::from_slice(py, &b.nearest_target),
+        )?;
+        let terms = PyDict::new(py);
+        for (k, name) in RewardTerms::NAMES.iter().enumerate() {
+            let column: Vec<f64> = b.terms.iter().map(|t| t.values()[k]).collect();
+            terms.set_item(*name, PyArray1::from_vec(py, column))?;
+        }
+        out.set_item("terms", terms)?;
+        Ok(out)
+    }
+
+    /// Per-agent totals (episodes, waypoints reached, collision ends, truncations, ...) as
+    /// JSON.
+    fn stats_json(&self) -> PyResult<String> {
+        let stats: Vec<_> = self.scene.agents.iter().map(|a| &a.stats).collect();
+        serde_json::to_string(&stats).map_err(value_error)
+    }
+
+    /// Simulation time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.scene.world.time
+    }
+}
+
+/// Sets the number of worker threads of the global rayon pool (call once, before building
+/// scenes; results are the same for any count).
+#[pyfunction]
+fn set_threads(threads: usize) -> PyResult<()> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()
+        .map_err(value_error)
+}
+
+/// The extension module `aeolus._aeolus`.
+#[pymodule]
+fn _aeolus(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Scene>()?;
+    m.add_function(wrap_pyfunction!(set_threads, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("LAYOUT_VERSION", aeolus_sim::task::LAYOUT_VERSION)?;
+    Ok(())
+}

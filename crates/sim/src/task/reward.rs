@@ -104,6 +104,46 @@ pub struct RewardTerms {
     pub orbital_reward: f64,
 }
 
+impl RewardTerms {
+    /// Names of the terms, in the order of [`RewardTerms::values`].
+    pub const NAMES: [&'static str; 14] = [
+        "r_n",
+        "r_s",
+        "r_d",
+        "r_x",
+        "r_total",
+        "r_col",
+        "reward",
+        "omega",
+        "u_f",
+        "progress",
+        "h_land",
+        "h_c",
+        "distance_penalty",
+        "orbital_reward",
+    ];
+
+    /// Every term, in the order of [`RewardTerms::NAMES`].
+    pub fn values(&self) -> [f64; 14] {
+        [
+            self.r_n,
+            self.r_s,
+            self.r_d,
+            self.r_x,
+            self.r_total,
+            self.r_col,
+            self.reward,
+            self.omega,
+            self.u_f,
+            self.progress,
+            self.h_land,
+            self.h_c,
+            self.distance_penalty,
+            self.orbital_reward,
+        ]
+    }
+}
+
 /// Eq. (60): σ_(S1,S2,S3)(x) = S1/(1 + e^{−S2·(x + S3)}).
 pub fn sigmoid(s1: f64, s2: f64, s3: f64, x: f64) -> f64 {
     s1 / (1.0 + (-s2 * (x + s3)).exp())

@@ -1,0 +1,41 @@
+"""Aeolus: a simulator for teaching unmanned surface vessels to navigate safely.
+
+The training scene of the Rust core as standard reinforcement-learning environments:
+`VecEnv` (Gymnasium vector env, one sub-env per agent), `WaypointEnv` / `ColavEnv`
+(registered as `aeolus/Waypoint-v0` and `aeolus/Colav-v0`) and `parallel_env` (PettingZoo).
+"""
+
+from __future__ import annotations
+
+import gymnasium as _gym
+
+from ._aeolus import LAYOUT_VERSION, Scene, __version__, set_threads
+from .config import load_config
+from .env import ColavEnv, WaypointEnv, autopilot_action
+from .vector import VecEnv, make_spaces
+
+__all__ = [
+    "LAYOUT_VERSION",
+    "ColavEnv",
+    "Scene",
+    "VecEnv",
+    "WaypointEnv",
+    "__version__",
+    "autopilot_action",
+    "load_config",
+    "make_spaces",
+    "parallel_env",
+    "set_threads",
+]
+
+
+def parallel_env(config=None, **overrides):
+    """The PettingZoo parallel environment of a training scene (needs `pettingzoo`)."""
+    from .parallel import parallel_env as _make
+
+    return _make(config, **overrides)
+
+
+for _id, _entry in (("aeolus/Waypoint-v0", "aeolus.env:WaypointEnv"), ("aeolus/Colav-v0", "aeolus.env:ColavEnv")):
+    if _id not in _gym.registry:
+        _gym.register(id=_id, entry_point=_entry)

@@ -1,0 +1,41 @@
+"""Scene configuration: the TOML keys of `aeolus train-scene --config`, from a file and/or
+keyword overrides, checked by the Rust side (unknown keys and bad values are errors that
+name the key)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tomllib
+from typing import Any, Mapping
+
+__all__ = ["load_config"]
+
+
+def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = _merge(dict(out[key]), value)
+        else:
+            out[key] = value
+    return out
+
+
+def load_config(config: str | os.PathLike[str] | Mapping[str, Any] | None = None, **overrides: Any) -> tuple[str, str]:
+    """The configuration as (JSON text, base directory for vessel files).
+
+    `config` is a TOML file, a mapping of keys, or None (every default); `overrides` replace
+    keys of it (nested tables as dicts)."""
+    base = "."
+    if config is None:
+        table: dict[str, Any] = {}
+    elif isinstance(config, Mapping):
+        table = dict(config)
+    else:
+        path = os.fspath(config)
+        with open(path, "rb") as f:
+            table = tomllib.load(f)
+        base = os.path.dirname(os.path.abspath(path))
+    table = _merge(table, overrides)
+    return json.dumps(table), base

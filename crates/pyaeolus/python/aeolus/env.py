@@ -1,0 +1,75 @@
+"""Single-agent Gymnasium environments: `aeolus/Waypoint-v0` (one vessel in open water)
+and `aeolus/Colav-v0` (among islands, with a second vessel under a waypoint autopilot)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from ._aeolus import Scene
+from .config import load_config
+from .vector import make_spaces
+
+__all__ = ["WaypointEnv", "ColavEnv", "autopilot_action"]
+
+
+def autopilot_action(observation: np.ndarray, beta_index: int = 1) -> np.ndarray:
+    """A scripted helm: steer for the waypoint (yaw ∝ the heading error β) at 70 % thrust."""
+    beta = float(observation[beta_index])
+    return np.array([0.7, np.clip(4.0 * beta, -1.0, 1.0)], dtype=np.float64)
+
+
+class WaypointEnv(gym.Env):
+    """One vessel reaching waypoints across the sea (no islands, no traffic).
+
+    Each `reset` builds the scene anew with a seed drawn from the environment's generator
+    (seeded by `reset(seed=...)`), so a seed reproduces the whole trajectory.
+
+    Args:
+        config: a TOML file, a dict of `TrainingSpec` keys, or None.
+        **overrides: keys that replace those of `config` and of this environment's
+            defaults (one area, one agent, no island).
+    """
+
+    metadata = {"render_modes": []}
+    _defaults: dict[str, Any] = {"grid": 1, "agents_per_area": 1, "islands": False}
+
+    def __init__(self, config: Any = None, **overrides: Any) -> None:
+        text, self._base = load_config(config, **{**self._defaults, **overrides})
+        self._text = text
+        self.scene = Scene(text, self._base)
+        self.observation_space, self.action_space = make_spaces(self.scene)
+        self._others = self.scene.num_agents - 1
+        self._last = self.scene.observations()
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        scene_seed = int(self.np_random.integers(0, 2**63 - 1))
+        self._last = self.scene.reset(scene_seed)
+        return self._last[0].copy(), {}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (2,):
+            raise ValueError(f"action of shape {a.shape}: expected (2,), [thrust, yaw] in [-1, 1]")
+        actions = np.empty((self.scene.num_agents, 2), dtype=np.float64)
+        actions[0] = a
+        for i in range(1, self.scene.num_agents):
+            actions[i] = autopilot_action(self._last[i])
+        out = self.scene.step(actions)
+        self._last = out["observations"]
+        terminated, truncated = bool(out["terminated"][0]), bool(out["truncated"][0])
+        obs = out["final_observations"][0] if terminated or truncated else out["observations"][0]
+        info = {name: float(v[0]) for name, v in out["terms"].items()}
+        info["collision"] = bool(out["collision"][0])
+        info["nearest_target_m"] = float(out["nearest_target_m"][0])
+        return obs.copy(), float(out["rewards"][0]), terminated, truncated, info
+
+
+class ColavEnv(WaypointEnv):
+    """The vessel of `WaypointEnv` among islands, sharing its area with a second vessel
+    that steers for its own waypoints without avoiding anyone."""
+
+    _defaults: dict[str, Any] = {"grid": 1, "agents_per_area": 2, "islands": True}

@@ -1,0 +1,83 @@
+"""A PettingZoo `ParallelEnv` in which the agents are the vessels of a training scene."""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import numpy as np
+from pettingzoo import ParallelEnv
+
+from ._aeolus import Scene
+from .config import load_config
+from .vector import make_spaces
+
+__all__ = ["AeolusParallelEnv", "parallel_env"]
+
+
+class AeolusParallelEnv(ParallelEnv):
+    """Every vessel of a training scene as a PettingZoo agent (`agent_0`, `agent_1`, …).
+
+    A PettingZoo episode lasts until every agent's own episode has ended (waypoint reached,
+    too long in collision, or T_max); an agent whose episode ended leaves `agents` and its
+    vessel drifts with zero thrust until `reset`.
+    """
+
+    metadata = {"name": "aeolus_parallel_v0", "render_modes": []}
+
+    def __init__(self, config: Any = None, **overrides: Any) -> None:
+        text, base = load_config(config, **overrides)
+        self.scene = Scene(text, base)
+        self.possible_agents = [f"agent_{i}" for i in range(self.scene.num_agents)]
+        self.agents = list(self.possible_agents)
+        self._index = {a: i for i, a in enumerate(self.possible_agents)}
+        self._observation_space, self._action_space = make_spaces(self.scene)
+        self._seed = 0
+        self.render_mode = None
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str):
+        return self._observation_space
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str):
+        return self._action_space
+
+    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
+        if seed is not None:
+            self._seed = int(seed)
+        obs = self.scene.reset(self._seed)
+        self.agents = list(self.possible_agents)
+        return {a: obs[i].copy() for a, i in self._index.items()}, {a: {} for a in self.agents}
+
+    def step(self, actions: dict[str, Any]):
+        batch = np.zeros((self.scene.num_agents, 2), dtype=np.float64)
+        for agent, action in actions.items():
+            if agent not in self._index:
+                raise ValueError(f"unknown agent {agent!r}: the agents are {self.possible_agents}")
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != (2,):
+                raise ValueError(f"action of {agent} of shape {a.shape}: expected (2,)")
+            batch[self._index[agent]] = a
+        out = self.scene.step(batch)
+        live = self.agents
+        obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
+        for agent in live:
+            i = self._index[agent]
+            done = bool(out["terminated"][i] or out["truncated"][i])
+            source = out["final_observations"] if done else out["observations"]
+            obs[agent] = source[i].copy()
+            rewards[agent] = float(out["rewards"][i])
+            terms[agent] = bool(out["terminated"][i])
+            truncs[agent] = bool(out["truncated"][i])
+            info = {name: float(v[i]) for name, v in out["terms"].items()}
+            info["collision"] = bool(out["collision"][i])
+            info["nearest_target_m"] = float(out["nearest_target_m"][i])
+            infos[agent] = info
+        self.agents = [a for a in live if not (terms[a] or truncs[a])]
+        return obs, rewards, terms, truncs, infos
+
+
+def parallel_env(config: Any = None, **overrides: Any) -> AeolusParallelEnv:
+    """The PettingZoo parallel environment of a training scene (see `AeolusParallelEnv`)."""
+    return AeolusParallelEnv(config, **overrides)
