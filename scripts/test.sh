@@ -68,8 +68,14 @@ set +e
 (cd target && "$OLDPWD/$venv/bin/python" -m pytest -q -p no:cacheprovider "$OLDPWD/crates/pyaeolus/tests") 2>&1 | tee "$log"
 py_status=${PIPESTATUS[0]}
 set -e
-py_passed=$(grep -Eo '[0-9]+ passed' "$log" | tail -1 | grep -Eo '[0-9]+' || echo 0)
-py_failed=$(grep -Eo '[0-9]+ (failed|error)' "$log" | awk '{s += $1} END {print s + 0}')
+# pytest's last line: "N passed, M failed, K errors in …" (any part may be missing).
+read -r py_passed py_failed < <(awk '/ in [0-9.]+s/ {
+    p = 0; f = 0
+    for (i = 1; i < NF; i++) {
+        if ($(i+1) ~ /^passed/) p = $i
+        if ($(i+1) ~ /^(failed|error)/) f += $i
+    }
+} END { print p + 0, f + 0 }' "$log")
 rm -f "$log"
 printf '\nrust: %s passed, %s failed\n' "$passed" "$failed"
 printf 'python: %s passed, %s failed\n' "$py_passed" "$py_failed"

@@ -180,10 +180,62 @@ impl Scene {
         serde_json::to_string(&stats).map_err(value_error)
     }
 
+    /// T_max of eq. (32): physics steps after which an episode is truncated.
+    #[getter]
+    fn max_steps(&self) -> u64 {
+        self.scene.max_steps
+    }
+
+    /// Physics steps per decision.
+    #[getter]
+    fn decision_period(&self) -> usize {
+        self.scene.spec.decision_period
+    }
+
     /// Simulation time, s.
     #[getter]
     fn time(&self) -> f64 {
         self.scene.world.time
+    }
+}
+
+/// An exported policy run by the Rust MLP (what the `policy` controller of `aeolus run`
+/// uses).
+#[pyclass(name = "Policy", module = "aeolus._aeolus")]
+#[derive(Debug)]
+pub struct PyPolicy {
+    policy: aeolus_sim::policy::Policy,
+}
+
+#[pymethods]
+impl PyPolicy {
+    /// Loads an `aeolus-mlp-v1` safetensors file.
+    #[new]
+    fn new(path: &str) -> PyResult<Self> {
+        let policy = aeolus_sim::policy::Policy::load(Path::new(path)).map_err(value_error)?;
+        Ok(Self { policy })
+    }
+
+    /// Actions float64 (n, 2) for observations float32 (n, observation length).
+    fn act<'py>(
+        &self,
+        py: Python<'py>,
+        observations: numpy::PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let o = observations.as_array();
+        let len = self.policy.observation_length();
+        if o.shape()[1] != len {
+            return Err(value_error(format!(
+                "observations of shape {:?}: expected (n, {len})",
+                o.shape()
+            )));
+        }
+        let mut out = Vec::with_capacity(o.shape()[0] * 2);
+        for row in o.outer_iter() {
+            let row: Vec<f32> = row.iter().copied().collect();
+            out.extend(self.policy.act(&row));
+        }
+        PyArray1::from_vec(py, out).reshape([o.shape()[0], 2])
     }
 }
 
@@ -201,6 +253,7 @@ fn set_threads(threads: usize) -> PyResult<()> {
 #[pymodule]
 fn _aeolus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scene>()?;
+    m.add_class::<PyPolicy>()?;
     m.add_function(wrap_pyfunction!(set_threads, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LAYOUT_VERSION", aeolus_sim::task::LAYOUT_VERSION)?;

@@ -12,6 +12,7 @@
 pub mod fleet;
 pub mod ocean_report;
 pub mod picture;
+pub mod policy;
 pub mod recording;
 pub mod run;
 pub mod scenario_file;

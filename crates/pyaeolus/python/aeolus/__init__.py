@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import gymnasium as _gym
 
-from ._aeolus import LAYOUT_VERSION, Scene, __version__, set_threads
+from ._aeolus import LAYOUT_VERSION, Policy, Scene, __version__, set_threads
 from .config import load_config
 from .env import ColavEnv, WaypointEnv, autopilot_action
 from .vector import VecEnv, make_spaces
@@ -17,6 +17,7 @@ from .vector import VecEnv, make_spaces
 __all__ = [
     "LAYOUT_VERSION",
     "ColavEnv",
+    "Policy",
     "Scene",
     "VecEnv",
     "WaypointEnv",

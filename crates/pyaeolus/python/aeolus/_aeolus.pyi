@@ -19,6 +19,11 @@ class Scene:
     @property
     def observation_length(self) -> int: ...
     @property
+    def max_steps(self) -> int:
+        """T_max of eq. (32), physics steps."""
+    @property
+    def decision_period(self) -> int: ...
+    @property
     def time(self) -> float:
         """Simulation time, s."""
     def layout_json(self) -> str:
@@ -35,6 +40,13 @@ class Scene:
         """One decision; `actions` float64 (num_agents, 2). Keys: observations, rewards,
         terminated, truncated, final_observations, collision, nearest_target_m, terms."""
     def stats_json(self) -> str: ...
+
+class Policy:
+    """An exported policy (safetensors, `aeolus-mlp-v1`) run by the Rust MLP."""
+
+    def __init__(self, path: str) -> None: ...
+    def act(self, observations: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
+        """Actions (n, 2) for observations (n, observation length)."""
 
 def set_threads(threads: int) -> None:
     """Worker threads of the global pool (once, before building scenes)."""

@@ -351,7 +351,7 @@ impl TrainingScene {
     /// Runs the sensors of every agent over `dt` seconds (the sonar when its ping is due,
     /// or for every agent with `force`).
     fn sense(&mut self, force: bool, dt: f64) {
-        let scene = self.world.sensor_scene();
+        let scene = self.world.sensor_scene(self.spec.sensors_see_walls);
         let (sonar, radar) = (&self.spec.sonar, &self.spec.radar);
         let (camera, detector, weather) =
             (&self.spec.camera, &self.spec.detector, &self.spec.weather);

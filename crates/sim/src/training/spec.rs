@@ -50,6 +50,10 @@ pub struct TrainingSpec {
     /// Physics steps after which an episode is truncated, T_max. Default: eq. (32),
     /// 10·s_e/(Δt·U_max).
     pub max_steps: Option<u64>,
+    /// Whether the sensors see the enclosure walls. Default false: the paper's sonar
+    /// reports terrain, and the enclosures are a training device, not part of the sea an
+    /// agent is meant to learn (the vessels still collide with them, and pay r_Col).
+    pub sensors_see_walls: bool,
     /// The sonar.
     pub sonar: SonarSpec,
     /// The radar.
@@ -88,6 +92,7 @@ impl Default for TrainingSpec {
             min_waypoint_distance: 60.0,
             collision_steps: 1500,
             max_steps: None,
+            sensors_see_walls: false,
             sonar: SonarSpec {
                 // One ping per decision (every 0.1 s at the defaults), as the observations
                 // are read.

@@ -114,8 +114,10 @@ pub struct World {
     pub vessels: Vec<VesselBody>,
     /// The islands' heightmaps (their colliders are in `physics`).
     pub terrain: Vec<Heightmap>,
-    /// The static colliders the sensors see: the islands' heightfields and the walls.
+    /// The islands' heightfield colliders.
     pub obstacles: Vec<ColliderHandle>,
+    /// The walls' colliders.
+    pub walls: Vec<ColliderHandle>,
     /// Simulation time, s.
     pub time: f64,
     /// Steps taken.
@@ -168,7 +170,8 @@ impl World {
             SeaSpec::Calm { .. } => 150.0,
         };
         let mut terrain = Vec::with_capacity(spec.islands.len());
-        let mut obstacles = Vec::with_capacity(spec.islands.len() + spec.walls.len());
+        let mut obstacles = Vec::with_capacity(spec.islands.len());
+        let mut walls = Vec::with_capacity(spec.walls.len());
         for (k, island) in spec.islands.iter().enumerate() {
             let key = |f: &str| format!("islands[{k}].{f}");
             if !(island.size.is_finite() && island.size > 0.0 && island.size <= 1e5) {
@@ -253,7 +256,7 @@ impl World {
                 Quat::from_rotation_z(along as f32),
             ))
             .build();
-            obstacles.push(physics.insert_collider(collider, None));
+            walls.push(physics.insert_collider(collider, None));
         }
         let ground = |x: f64, y: f64| {
             terrain
@@ -427,6 +430,7 @@ impl World {
             vessels,
             terrain,
             obstacles,
+            walls,
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
@@ -473,13 +477,16 @@ impl World {
         f.y.atan2(f.x)
     }
 
-    /// A view of the world for the sensors: the static obstacles and every vessel (in the
-    /// world's order), borrowed from the rapier sets.
-    pub fn sensor_scene(&self) -> SensorScene<'_> {
+    /// A view of the world for the sensors: the islands (and the walls, with `walls`) as
+    /// static obstacles, and every vessel (in the world's order), borrowed from the rapier
+    /// sets.
+    pub fn sensor_scene(&self, walls: bool) -> SensorScene<'_> {
         let colliders = &self.physics.colliders;
+        let shown: &[ColliderHandle] = if walls { &self.walls } else { &[] };
         let obstacles = self
             .obstacles
             .iter()
+            .chain(shown)
             .map(|&h| {
                 let c = &colliders[h];
                 Obstacle::new(c.shape(), *c.position())

@@ -1,0 +1,89 @@
+"""The advantage and loss computations of PPO, as pure functions (Schulman et al. 2017;
+GAE: Schulman et al. 2016)."""
+
+from __future__ import annotations
+
+import torch
+
+__all__ = ["gae", "ppo_losses"]
+
+
+def gae(
+    rewards: torch.Tensor,
+    values: torch.Tensor,
+    dones: torch.Tensor,
+    last_values: torch.Tensor,
+    gamma: float,
+    lam: float,
+    final_values: torch.Tensor | None = None,
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """Generalised advantage estimates and returns.
+
+    Shapes (T, N) for `rewards`, `values`, `dones` (1 where the episode ended *at* step t)
+    and (N,) for `last_values` (the value of the observation after the last step).
+    `final_values` (T, N), optional: the value of the final observation of an episode that
+    was *truncated* at step t, bootstrapped instead of zero (a terminated one bootstraps 0;
+    pass those as 0 here).
+
+    δ_t = r_t + γ·V_{t+1}·(1 − d_t) + γ·F_t·d_t − V_t,  A_t = δ_t + γ·λ·(1 − d_t)·A_{t+1}.
+    Returns (advantages, returns = advantages + values).
+    """
+    steps = rewards.shape[0]
+    advantages = torch.zeros_like(rewards)
+    next_adv = torch.zeros_like(last_values)
+    next_values = last_values
+    for t in reversed(range(steps)):
+        not_done = 1.0 - dones[t]
+        boot = next_values * not_done
+        if final_values is not None:
+            boot = boot + final_values[t] * dones[t]
+        delta = rewards[t] + gamma * boot - values[t]
+        next_adv = delta + gamma * lam * not_done * next_adv
+        advantages[t] = next_adv
+        next_values = values[t]
+    return advantages, advantages + values
+
+
+def ppo_losses(
+    new_log_prob: torch.Tensor,
+    old_log_prob: torch.Tensor,
+    advantages: torch.Tensor,
+    new_values: torch.Tensor,
+    old_values: torch.Tensor,
+    returns: torch.Tensor,
+    entropy: torch.Tensor,
+    clip: float,
+    value_clip: float | None,
+    entropy_coef: float,
+    value_coef: float = 0.5,
+) -> dict[str, torch.Tensor]:
+    """The clipped surrogate objective, the (optionally clipped) value loss and the entropy
+    bonus, and diagnostics.
+
+    policy loss = −E[min(ρ·A, clip(ρ, 1 − ε, 1 + ε)·A)], ρ = exp(log π − log π_old);
+    value loss = ½·E[max((V − R)², (V_old + clip(V − V_old, ±ε_v) − R)²)] (or without the
+    clip); total = policy + value_coef·value − entropy_coef·entropy.
+    """
+    ratio = torch.exp(new_log_prob - old_log_prob)
+    unclipped = ratio * advantages
+    clipped = torch.clamp(ratio, 1.0 - clip, 1.0 + clip) * advantages
+    policy = -torch.min(unclipped, clipped).mean()
+    value_error = (new_values - returns) ** 2
+    if value_clip is not None:
+        v_clipped = old_values + torch.clamp(new_values - old_values, -value_clip, value_clip)
+        value_error = torch.max(value_error, (v_clipped - returns) ** 2)
+    value = 0.5 * value_error.mean()
+    ent = entropy.mean()
+    total = policy + value_coef * value - entropy_coef * ent
+    with torch.no_grad():
+        log_ratio = new_log_prob - old_log_prob
+        approx_kl = ((ratio - 1.0) - log_ratio).mean()
+        clip_fraction = ((ratio - 1.0).abs() > clip).float().mean()
+    return {
+        "loss": total,
+        "policy_loss": policy,
+        "value_loss": value,
+        "entropy": ent,
+        "approx_kl": approx_kl,
+        "clip_fraction": clip_fraction,
+    }

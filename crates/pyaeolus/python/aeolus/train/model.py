@@ -1,0 +1,77 @@
+"""The actor-critic network (the paper: 3 hidden layers of 1024 Swish units) and the
+running observation normalisation."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+
+__all__ = ["ActorCritic", "RunningMeanStd", "OBS_CLIP"]
+
+#: Normalised observations are clipped to ±OBS_CLIP (as ML-Agents does).
+OBS_CLIP = 5.0
+
+
+class RunningMeanStd:
+    """Running mean and variance of observations (Chan et al.'s parallel update)."""
+
+    def __init__(self, size: int) -> None:
+        self.mean = np.zeros(size, dtype=np.float64)
+        self.var = np.ones(size, dtype=np.float64)
+        self.count = 1e-4
+
+    def update(self, batch: np.ndarray) -> None:
+        mean, var, n = batch.mean(axis=0), batch.var(axis=0), batch.shape[0]
+        delta = mean - self.mean
+        total = self.count + n
+        self.mean = self.mean + delta * n / total
+        self.var = (self.var * self.count + var * n + delta**2 * self.count * n / total) / total
+        self.count = total
+
+    def normalise(self, obs: np.ndarray) -> np.ndarray:
+        """(obs − mean)/√(var + 1e-8), clipped to ±OBS_CLIP, float32."""
+        z = (obs - self.mean) / np.sqrt(self.var + 1e-8)
+        return np.clip(z, -OBS_CLIP, OBS_CLIP).astype(np.float32)
+
+    def state_dict(self) -> dict:
+        return {"mean": self.mean, "var": self.var, "count": self.count}
+
+    def load_state_dict(self, d: dict) -> None:
+        self.mean, self.var, self.count = np.asarray(d["mean"]), np.asarray(d["var"]), float(d["count"])
+
+
+def mlp(inputs: int, hidden: list[int], outputs: int) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    width = inputs
+    for h in hidden:
+        layers += [nn.Linear(width, h), nn.SiLU()]
+        width = h
+    layers.append(nn.Linear(width, outputs))
+    return nn.Sequential(*layers)
+
+
+class ActorCritic(nn.Module):
+    """A Gaussian policy (mean from an MLP, state-independent log-std) and a value MLP,
+    separate networks of the same hidden sizes with SiLU (Swish) activations."""
+
+    def __init__(self, observations: int, actions: int, hidden: list[int]) -> None:
+        super().__init__()
+        self.hidden = list(hidden)
+        self.actor = mlp(observations, hidden, actions)
+        self.critic = mlp(observations, hidden, 1)
+        self.log_std = nn.Parameter(torch.full((actions,), -0.5))
+        # Small last layers: near-zero initial actions and values.
+        for net, gain in ((self.actor, 0.01), (self.critic, 1.0)):
+            nn.init.orthogonal_(net[-1].weight, gain=gain)
+            nn.init.zeros_(net[-1].bias)
+
+    def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
+        return torch.distributions.Normal(self.actor(obs), self.log_std.exp())
+
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.critic(obs).squeeze(-1)
+
+    def act(self, obs: torch.Tensor) -> torch.Tensor:
+        """The deterministic action the exported policy takes: the mean, clipped to [−1, 1]."""
+        return torch.clamp(self.actor(obs), -1.0, 1.0)

@@ -1,0 +1,47 @@
+"""An exported policy: the Rust MLP and PyTorch give the same actions."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("safetensors")
+
+import aeolus  # noqa: E402
+from aeolus.train import ActorCritic, RunningMeanStd, export_policy, load_policy  # noqa: E402
+
+
+def test_rust_and_pytorch_agree_on_the_actions(tmp_path):
+    torch.manual_seed(3)
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
+    obs_size = env.single_observation_space.shape[0]
+    model = ActorCritic(obs_size, 2, [64, 32])
+    # Larger last-layer weights than the initialisation, so the actions are not all ~0.
+    with torch.no_grad():
+        model.actor[-1].weight.normal_(0.0, 0.3)
+    rms = RunningMeanStd(obs_size)
+    rng = np.random.default_rng(0)
+    rms.update(rng.normal(0.5, 2.0, size=(500, obs_size)))
+    path = tmp_path / "policy.safetensors"
+    export_policy(model, rms, path)
+    obs = rng.normal(0.0, 3.0, size=(256, obs_size)).astype(np.float32)
+    with torch.no_grad():
+        expected = model.act(torch.from_numpy(rms.normalise(obs))).double().numpy()
+    got = aeolus.Policy(str(path)).act(obs)
+    assert np.abs(got - expected).max() <= 1e-5
+    assert np.abs(expected).max() > 0.1  # not a trivially zero policy
+    # And the file loads back into PyTorch as the same actor.
+    back, back_rms = load_policy(path)
+    with torch.no_grad():
+        again = back.act(torch.from_numpy(back_rms.normalise(obs))).double().numpy()
+    assert np.abs(again - expected).max() <= 1e-5
+
+
+def test_a_policy_of_another_shape_is_refused(tmp_path):
+    model = ActorCritic(10, 2, [8])
+    path = tmp_path / "small.safetensors"
+    export_policy(model, RunningMeanStd(10), path)
+    policy = aeolus.Policy(str(path))
+    with pytest.raises(ValueError, match=r"expected \(n, 10\)"):
+        policy.act(np.zeros((1, 11), dtype=np.float32))
+    with pytest.raises(ValueError, match="not a safetensors file|No such file"):
+        aeolus.Policy(str(tmp_path / "missing.safetensors"))

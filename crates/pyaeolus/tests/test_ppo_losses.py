@@ -1,0 +1,60 @@
+"""The PPO loss and advantage functions against hand-computed values."""
+
+import pytest
+
+torch = pytest.importorskip("torch")
+
+from aeolus.train.losses import gae, ppo_losses  # noqa: E402
+
+
+def test_gae_matches_a_hand_computed_example():
+    # One env, three steps, the episode ends at step 1 (terminated: no bootstrap there).
+    # γ = 0.9, λ = 0.8; V = [1, 2, 3], last value 4, rewards [1, 1, 1].
+    rewards = torch.tensor([[1.0], [1.0], [1.0]])
+    values = torch.tensor([[1.0], [2.0], [3.0]])
+    dones = torch.tensor([[0.0], [1.0], [0.0]])
+    adv, ret = gae(rewards, values, dones, torch.tensor([4.0]), 0.9, 0.8)
+    # δ2 = 1 + 0.9·4 − 3 = 1.6;            A2 = 1.6
+    # δ1 = 1 + 0 − 2 = −1 (done);           A1 = −1
+    # δ0 = 1 + 0.9·2 − 1 = 1.8;             A0 = 1.8 + 0.9·0.8·(−1) = 1.08
+    assert torch.allclose(adv[:, 0], torch.tensor([1.08, -1.0, 1.6]))
+    assert torch.allclose(ret, adv + values)
+
+
+def test_a_truncated_step_bootstraps_from_its_final_value():
+    rewards = torch.tensor([[0.0]])
+    values = torch.tensor([[0.0]])
+    dones = torch.tensor([[1.0]])
+    final = torch.tensor([[10.0]])
+    adv, _ = gae(rewards, values, dones, torch.tensor([99.0]), 0.5, 1.0, final)
+    # δ = 0 + 0.5·10 − 0 = 5 (the next episode's value 99 is not used).
+    assert torch.allclose(adv, torch.tensor([[5.0]]))
+
+
+def test_the_clipped_objective_has_no_gradient_outside_the_clip_range():
+    eps = 0.1
+    old = torch.zeros(4)
+    adv = torch.tensor([1.0, 1.0, -1.0, -1.0])
+    # Ratios 1.5 (A > 0: clipped), 0.95 (A > 0: inside), 0.5 (A < 0: clipped),
+    # 1.05 (A < 0: inside).
+    new = torch.log(torch.tensor([1.5, 0.95, 0.5, 1.05])).requires_grad_()
+    zeros = torch.zeros(4)
+    out = ppo_losses(new, old, adv, zeros, zeros, zeros, zeros, eps, None, 0.0)
+    out["policy_loss"].backward()
+    g = new.grad
+    assert g[0] == 0.0 and g[2] == 0.0
+    # Inside: ∂(−ρA/4)/∂logπ = −ρA/4.
+    assert torch.isclose(g[1], torch.tensor(-0.95 / 4)) and torch.isclose(g[3], torch.tensor(1.05 / 4))
+    assert torch.isclose(out["clip_fraction"], torch.tensor(0.5))
+
+
+def test_the_value_clip_keeps_the_pessimistic_error():
+    new_v = torch.tensor([2.0])
+    old_v = torch.tensor([0.0])
+    ret = torch.tensor([3.0])
+    z = torch.zeros(1)
+    clipped = ppo_losses(z, z, z, new_v, old_v, ret, z, 0.2, 0.5, 0.0)
+    plain = ppo_losses(z, z, z, new_v, old_v, ret, z, 0.2, None, 0.0)
+    # Unclipped error (2 − 3)² = 1; clipped V = 0.5, (0.5 − 3)² = 6.25: the max is taken.
+    assert torch.isclose(plain["value_loss"], torch.tensor(0.5))
+    assert torch.isclose(clipped["value_loss"], torch.tensor(3.125))
