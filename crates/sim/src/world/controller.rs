@@ -1,6 +1,11 @@
-//! Who steers a vessel: a fixed command, the caller, or an autopilot toward waypoints.
+//! Who steers a vessel: a fixed command, the caller, an autopilot toward waypoints, or a
+//! trained policy.
+
+use std::path::PathBuf;
 
 use aeolus_hull::Action;
+use aeolus_sensors::SensorScene;
+use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 /// What a controller sees of its vessel, world frame, SI.
@@ -18,8 +23,8 @@ pub struct ControllerInput {
     pub dt: f64,
 }
 
-/// The controller of a vessel, as a scenario names it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The controller of a vessel, as a scenario names it (`controller = { kind = "…", … }`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerSpec {
     /// A fixed command.
@@ -39,6 +44,16 @@ pub enum ControllerSpec {
         #[serde(default = "default_radius")]
         radius: f64,
     },
+    /// A trained policy (`python -m aeolus.train` exports it) acting on the paper's
+    /// observation (eq. 42) of this vessel's sonar, radar and next waypoint, every
+    /// decision period (5 steps).
+    Policy {
+        /// The exported policy (safetensors, `aeolus-mlp-v1`), relative to the scenario.
+        path: PathBuf,
+        /// A waypoint counts as reached within this distance, m. Default 15.
+        #[serde(default = "default_radius")]
+        radius: f64,
+    },
 }
 
 fn default_radius() -> f64 {
@@ -54,6 +69,24 @@ impl Default for ControllerSpec {
     }
 }
 
+/// What a perceiving controller is shown before each step: the sensors' view of the world
+/// and its own vessel in it.
+#[derive(Debug)]
+pub struct Perception<'a> {
+    /// The world as the sensors see it.
+    pub scene: &'a SensorScene<'a>,
+    /// This vessel's index in `scene.vessels`.
+    pub ego: usize,
+    /// Unit axial-forward vector (horizontal).
+    pub forward: DVec2,
+    /// Position of the centre of gravity (horizontal), m.
+    pub position: DVec2,
+    /// In contact with anything during the last step.
+    pub collision: bool,
+    /// Physics time step, s.
+    pub dt: f64,
+}
+
 /// A controller: one action per step from what it sees.
 pub trait Controller: Send + Sync {
     /// The action for this step.
@@ -62,6 +95,12 @@ pub trait Controller: Send + Sync {
     fn waypoints_reached(&self) -> usize {
         0
     }
+    /// Whether it needs [`Controller::perceive`] (the world then builds a sensor view).
+    fn perceives(&self) -> bool {
+        false
+    }
+    /// Called before every step with the sensors' view, for controllers that perceive.
+    fn perceive(&mut self, _perception: &Perception<'_>) {}
 }
 
 /// [`ControllerSpec::Constant`].

@@ -13,8 +13,9 @@ use rapier3d::prelude::*;
 use rayon::prelude::*;
 
 use super::controller::{
-    Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External,
+    Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External, Perception,
 };
+use super::policy_pilot::PolicyPilot;
 use super::sea::Sea;
 use super::spec::{ScenarioSpec, SeaSpec};
 use crate::terrain::{Heightmap, island_heights};
@@ -386,7 +387,7 @@ impl World {
             // impulses would have been applied to a body of zero mass.
             let colliders = &physics.colliders;
             physics.bodies[handle].recompute_mass_properties_from_colliders(colliders);
-            let controller: Box<dyn Controller> = match entry.controller {
+            let controller: Box<dyn Controller> = match entry.controller.clone() {
                 ControllerSpec::Constant { thrust, yaw } => Box::new(Constant(
                     Action::new(thrust, yaw)
                         .map_err(|e| invalid(key("controller"), e.to_string()))?,
@@ -400,6 +401,23 @@ impl World {
                         ));
                     }
                     Box::new(Autopilot::new(entry.waypoints.clone(), speed, radius))
+                }
+                ControllerSpec::Policy { path, radius } => {
+                    if !(radius.is_finite() && radius > 0.0) {
+                        return Err(invalid(key("controller.radius"), "allowed > 0 m"));
+                    }
+                    let file = if path.is_absolute() { path } else { base.join(path) };
+                    let policy = crate::policy::Policy::load(&file)
+                        .map_err(|e| invalid(key("controller.path"), e))?;
+                    Box::new(
+                        PolicyPilot::new(
+                            Arc::new(policy),
+                            entry.waypoints.clone(),
+                            radius,
+                            vessel.spec.max_speed,
+                        )
+                        .map_err(|e| invalid(key("controller.path"), e))?,
+                    )
                 }
             };
             let thrusters = vec![ThrusterState::default(); vessel.spec.thrusters.len()];
@@ -541,6 +559,7 @@ impl World {
         let clock = std::time::Instant::now();
         self.sea.update(self.time);
         let sea_done = clock.elapsed().as_secs_f64();
+        self.perceive(dt);
         // Vessels are independent within a step: their forces are computed in parallel on the
         // current rayon pool (one scratch per worker), each from its own state, so the result
         // does not depend on the thread count. rapier's bodies are then updated in order.
@@ -574,6 +593,40 @@ impl World {
         self.timings.physics_s += physics_done - vessels_done;
         self.time += dt;
         self.steps += 1;
+    }
+
+    /// Shows the sensors' view to every controller that perceives (policy pilots). Those
+    /// controllers are lifted out of their vessels while the view borrows the world.
+    fn perceive(&mut self, dt: f64) {
+        if !self.vessels.iter().any(|v| v.controller.perceives()) {
+            return;
+        }
+        let mut lifted: Vec<(usize, Box<dyn Controller>)> = Vec::new();
+        for (i, v) in self.vessels.iter_mut().enumerate() {
+            if v.controller.perceives() {
+                let c = std::mem::replace(&mut v.controller, Box::new(External::default()));
+                lifted.push((i, c));
+            }
+        }
+        {
+            let scene = self.sensor_scene(true);
+            for (i, c) in &mut lifted {
+                let forward = (self.body_state(*i).orientation * DVec3::X)
+                    .truncate()
+                    .normalize_or_zero();
+                c.perceive(&Perception {
+                    scene: &scene,
+                    ego: *i,
+                    forward,
+                    position: self.centre_of_gravity(*i).truncate(),
+                    collision: self.vessels[*i].collision.any(),
+                    dt,
+                });
+            }
+        }
+        for (i, c) in lifted {
+            self.vessels[i].controller = c;
+        }
     }
 
     /// Sets each vessel's collision flags from the narrow phase's active contacts.

@@ -1,0 +1,121 @@
+//! The `policy` controller: an exported MLP drives a scenario's vessel from the paper's
+//! observation. The policy here is built by hand so that its behaviour is known: thrust 0.7
+//! and yaw = 4·β (the heading error to the waypoint), exactly, through SiLU units:
+//! SiLU(z) − SiLU(−z) = z.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use aeolus_sim::policy::Policy;
+use aeolus_sim::run::run_scenario;
+use aeolus_sim::task::{LAYOUT_VERSION, ObservationLayout, ObservationSpec};
+use aeolus_sim::world::{ControllerSpec, ScenarioSpec, StartPose, VesselEntry};
+use safetensors::tensor::{Dtype, TensorView};
+
+fn bytes(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+/// A two-layer MLP: hidden h = SiLU(±a·β), output [0.7, (4/a)·(h₁ − h₂)].
+fn steering_policy(version: u32) -> Vec<u8> {
+    let len = ObservationLayout::new(50, &ObservationSpec::default()).len;
+    let a = 0.5f32;
+    let mut w0 = vec![0.0f32; 2 * len];
+    w0[1] = a; // row 0 reads β (index 1)
+    w0[len + 1] = -a;
+    let b0 = vec![0.0f32; 2];
+    let w1 = vec![0.0, 0.0, 4.0 / a, -4.0 / a];
+    let b1 = vec![0.7, 0.0];
+    let mean = vec![0.0f32; len];
+    let var = vec![1.0f32; len];
+    let data = [
+        ("layer.0.weight", bytes(&w0), vec![2, len]),
+        ("layer.0.bias", bytes(&b0), vec![2]),
+        ("layer.1.weight", bytes(&w1), vec![2, 2]),
+        ("layer.1.bias", bytes(&b1), vec![2]),
+        ("obs_mean", bytes(&mean), vec![len]),
+        ("obs_var", bytes(&var), vec![len]),
+    ];
+    let views: Vec<(&str, TensorView<'_>)> = data
+        .iter()
+        .map(|(n, b, s)| (*n, TensorView::new(Dtype::F32, s.clone(), b).unwrap()))
+        .collect();
+    let meta: HashMap<String, String> = [
+        ("format", "aeolus-mlp-v1".to_string()),
+        ("activation", "silu".into()),
+        ("layers", "2".into()),
+        ("layout_version", version.to_string()),
+        ("obs_clip", "5.0".into()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    safetensors::tensor::serialize(views, Some(meta)).unwrap()
+}
+
+#[test]
+fn the_hand_built_policy_computes_its_closed_form() {
+    let p = Policy::from_bytes(&steering_policy(LAYOUT_VERSION), "steer").unwrap();
+    let mut obs = vec![0.0f32; p.observation_length()];
+    for beta in [-0.5f32, -0.1, 0.0, 0.05, 0.2] {
+        obs[1] = beta;
+        let [thrust, yaw] = p.act(&obs);
+        assert!((thrust - 0.7).abs() < 1e-6);
+        assert!((yaw - f64::from((4.0 * beta).clamp(-1.0, 1.0))).abs() < 1e-5, "{beta}: {yaw}");
+    }
+}
+
+#[test]
+fn a_policy_steers_a_vessel_through_its_waypoints() {
+    let dir = std::env::temp_dir().join(format!("aeolus-policy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("steer.safetensors"), steering_policy(LAYOUT_VERSION)).unwrap();
+    let mut spec = ScenarioSpec::calm_trial(
+        "motorboat",
+        StartPose {
+            heading_deg: 90.0, // north, while the first waypoint lies east
+            ..StartPose::default()
+        },
+        ControllerSpec::Policy {
+            path: "steer.safetensors".into(),
+            radius: 15.0,
+        },
+        90.0,
+    );
+    spec.vessels[0].waypoints = vec![[200.0, 0.0], [200.0, 250.0]];
+    // A second vessel far away, so the radar has something to track.
+    spec.vessels.push(VesselEntry {
+        name: "other".into(),
+        vessel: "motorboat".into(),
+        start: StartPose {
+            x: -300.0,
+            y: -300.0,
+            ..StartPose::default()
+        },
+        controller: ControllerSpec::default(),
+        waypoints: Vec::new(),
+    });
+    let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
+    assert_eq!(summary.vessels["motorboat"].waypoints_reached, 2, "{:?}", summary.vessels["motorboat"]);
+}
+
+#[test]
+fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
+    let dir = std::env::temp_dir().join(format!("aeolus-policy-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("old.safetensors"), steering_policy(LAYOUT_VERSION + 1)).unwrap();
+    for (file, expected) in [("old.safetensors", "layout"), ("missing.safetensors", "missing.safetensors")] {
+        let mut spec = ScenarioSpec::calm_trial(
+            "motorboat",
+            StartPose::default(),
+            ControllerSpec::Policy {
+                path: file.into(),
+                radius: 15.0,
+            },
+            1.0,
+        );
+        spec.vessels[0].waypoints = vec![[100.0, 0.0]];
+        let err = aeolus_sim::world::World::new(&spec, Path::new(&dir)).unwrap_err().to_string();
+        assert!(err.contains("vessels[0].controller.path") && err.contains(expected), "{err}");
+    }
+}
