@@ -41,7 +41,7 @@ read -r passed failed < <(awk '/^test result:/ {
 } END { print p + 0, f + 0 }' "$log")
 rm -f "$log"
 
-step "python: a virtual environment with maturin, pytest, Gymnasium and PettingZoo"
+step "python: a virtual environment with maturin, pytest, Gymnasium, PettingZoo, PyTorch, SB3"
 venv=target/pyenv
 python=${PYTHON:-python3}
 if [ ! -x "$venv/bin/python" ]; then
@@ -53,8 +53,10 @@ if [ ! -x "$venv/bin/python" ]; then
         "$python" -m venv "$venv"
     fi
 fi
+# PyTorch from the registry is the CUDA build (about 3 GB); it runs on the CPU.
 "$venv/bin/python" -m pip install -q "maturin>=1.16,<1.17" "pytest>=7" "gymnasium>=1.0,<2" \
-    "pettingzoo>=1.24" "numpy>=1.24"
+    "pettingzoo>=1.24" "numpy>=1.24" "torch>=2.0" "safetensors>=0.4" "tensorboard>=2.10" \
+    "tqdm>=4" "stable-baselines3>=2.0"
 
 step "python: build the wheel (maturin) and install it"
 rm -rf target/wheels

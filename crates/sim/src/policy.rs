@@ -35,7 +35,10 @@ fn tensor(st: &SafeTensors<'_>, name: &str, path: &str) -> Result<(Vec<f32>, Vec
         .tensor(name)
         .map_err(|e| format!("policy `{path}`: tensor `{name}`: {e}"))?;
     if t.dtype() != Dtype::F32 {
-        return Err(format!("policy `{path}`: tensor `{name}` is {:?}; expected F32", t.dtype()));
+        return Err(format!(
+            "policy `{path}`: tensor `{name}` is {:?}; expected F32",
+            t.dtype()
+        ));
     }
     let values = t
         .data()
@@ -68,10 +71,14 @@ impl Policy {
         };
         let format = get("format")?;
         if format != "aeolus-mlp-v1" {
-            return Err(format!("policy `{name}`: format `{format}`; expected `aeolus-mlp-v1`"));
+            return Err(format!(
+                "policy `{name}`: format `{format}`; expected `aeolus-mlp-v1`"
+            ));
         }
         if get("activation")? != "silu" {
-            return Err(format!("policy `{name}`: only the `silu` activation is supported"));
+            return Err(format!(
+                "policy `{name}`: only the `silu` activation is supported"
+            ));
         }
         let layout_version: u32 = get("layout_version")?
             .parse()
@@ -92,7 +99,9 @@ impl Policy {
             let (weight, ws) = tensor(&st, &format!("layer.{k}.weight"), name)?;
             let (bias, bs) = tensor(&st, &format!("layer.{k}.bias"), name)?;
             if ws.len() != 2 || bs != [ws[0]] {
-                return Err(format!("policy `{name}`: layer {k}: weight {ws:?} and bias {bs:?} do not match"));
+                return Err(format!(
+                    "policy `{name}`: layer {k}: weight {ws:?} and bias {bs:?} do not match"
+                ));
             }
             if let Some(prev) = layers.last() {
                 if prev.outputs != ws[1] {
@@ -104,18 +113,36 @@ impl Policy {
                     ));
                 }
             }
-            layers.push(Linear { weight, bias, inputs: ws[1], outputs: ws[0] });
+            layers.push(Linear {
+                weight,
+                bias,
+                inputs: ws[1],
+                outputs: ws[0],
+            });
         }
-        let first = layers.first().ok_or_else(|| format!("policy `{name}`: no layers"))?;
+        let first = layers
+            .first()
+            .ok_or_else(|| format!("policy `{name}`: no layers"))?;
         let (obs_mean, ms) = tensor(&st, "obs_mean", name)?;
         let (obs_var, vs) = tensor(&st, "obs_var", name)?;
         if ms != [first.inputs] || vs != [first.inputs] {
-            return Err(format!("policy `{name}`: normalisation of {ms:?}/{vs:?} for {} inputs", first.inputs));
+            return Err(format!(
+                "policy `{name}`: normalisation of {ms:?}/{vs:?} for {} inputs",
+                first.inputs
+            ));
         }
         if layers.last().map(|l| l.outputs) != Some(2) {
-            return Err(format!("policy `{name}`: the last layer must give 2 actions"));
+            return Err(format!(
+                "policy `{name}`: the last layer must give 2 actions"
+            ));
         }
-        Ok(Self { layers, obs_mean, obs_var, obs_clip, layout_version })
+        Ok(Self {
+            layers,
+            obs_mean,
+            obs_var,
+            obs_clip,
+            layout_version,
+        })
     }
 
     /// Length of the observation it takes.
@@ -128,7 +155,9 @@ impl Policy {
         let mut x: Vec<f32> = obs
             .iter()
             .zip(self.obs_mean.iter().zip(&self.obs_var))
-            .map(|(&o, (&m, &v))| ((o - m) / (v + 1e-8).sqrt()).clamp(-self.obs_clip, self.obs_clip))
+            .map(|(&o, (&m, &v))| {
+                ((o - m) / (v + 1e-8).sqrt()).clamp(-self.obs_clip, self.obs_clip)
+            })
             .collect();
         let last = self.layers.len() - 1;
         for (k, layer) in self.layers.iter().enumerate() {
@@ -144,6 +173,9 @@ impl Policy {
             }
             x = y;
         }
-        [f64::from(x[0].clamp(-1.0, 1.0)), f64::from(x[1].clamp(-1.0, 1.0))]
+        [
+            f64::from(x[0].clamp(-1.0, 1.0)),
+            f64::from(x[1].clamp(-1.0, 1.0)),
+        ]
     }
 }

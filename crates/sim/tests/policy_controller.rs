@@ -61,7 +61,10 @@ fn the_hand_built_policy_computes_its_closed_form() {
         obs[1] = beta;
         let [thrust, yaw] = p.act(&obs);
         assert!((thrust - 0.7).abs() < 1e-6);
-        assert!((yaw - f64::from((4.0 * beta).clamp(-1.0, 1.0))).abs() < 1e-5, "{beta}: {yaw}");
+        assert!(
+            (yaw - f64::from((4.0 * beta).clamp(-1.0, 1.0))).abs() < 1e-5,
+            "{beta}: {yaw}"
+        );
     }
 }
 
@@ -69,7 +72,11 @@ fn the_hand_built_policy_computes_its_closed_form() {
 fn a_policy_steers_a_vessel_through_its_waypoints() {
     let dir = std::env::temp_dir().join(format!("aeolus-policy-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("steer.safetensors"), steering_policy(LAYOUT_VERSION)).unwrap();
+    std::fs::write(
+        dir.join("steer.safetensors"),
+        steering_policy(LAYOUT_VERSION),
+    )
+    .unwrap();
     let mut spec = ScenarioSpec::calm_trial(
         "motorboat",
         StartPose {
@@ -96,15 +103,26 @@ fn a_policy_steers_a_vessel_through_its_waypoints() {
         waypoints: Vec::new(),
     });
     let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
-    assert_eq!(summary.vessels["motorboat"].waypoints_reached, 2, "{:?}", summary.vessels["motorboat"]);
+    assert_eq!(
+        summary.vessels["motorboat"].waypoints_reached, 2,
+        "{:?}",
+        summary.vessels["motorboat"]
+    );
 }
 
 #[test]
 fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
     let dir = std::env::temp_dir().join(format!("aeolus-policy-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("old.safetensors"), steering_policy(LAYOUT_VERSION + 1)).unwrap();
-    for (file, expected) in [("old.safetensors", "layout"), ("missing.safetensors", "missing.safetensors")] {
+    std::fs::write(
+        dir.join("old.safetensors"),
+        steering_policy(LAYOUT_VERSION + 1),
+    )
+    .unwrap();
+    for (file, expected) in [
+        ("old.safetensors", "layout"),
+        ("missing.safetensors", "missing.safetensors"),
+    ] {
         let mut spec = ScenarioSpec::calm_trial(
             "motorboat",
             StartPose::default(),
@@ -115,7 +133,12 @@ fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
             1.0,
         );
         spec.vessels[0].waypoints = vec![[100.0, 0.0]];
-        let err = aeolus_sim::world::World::new(&spec, Path::new(&dir)).unwrap_err().to_string();
-        assert!(err.contains("vessels[0].controller.path") && err.contains(expected), "{err}");
+        let err = aeolus_sim::world::World::new(&spec, Path::new(&dir))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("vessels[0].controller.path") && err.contains(expected),
+            "{err}"
+        );
     }
 }

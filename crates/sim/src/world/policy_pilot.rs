@@ -38,7 +38,12 @@ impl PolicyPilot {
     /// A pilot for `policy` along `waypoints` (switching within `radius` m) of a vessel of
     /// top speed `max_speed` (m/s), with the default sensors and observation; errors if the
     /// policy takes another observation length.
-    pub fn new(policy: Arc<Policy>, waypoints: Vec<[f64; 2]>, radius: f64, max_speed: f64) -> Result<Self, String> {
+    pub fn new(
+        policy: Arc<Policy>,
+        waypoints: Vec<[f64; 2]>,
+        radius: f64,
+        max_speed: f64,
+    ) -> Result<Self, String> {
         let sonar_spec = SonarSpec::default();
         let observation = ObservationSpec::default();
         let len = ObservationLayout::new(sonar_spec.rays, &observation).len;
@@ -102,8 +107,20 @@ impl Controller for PolicyPilot {
             self.leg_start = waypoint.distance(p.position).max(self.radius);
         }
         let me = &p.scene.vessels[p.ego];
-        sonar_scan(&self.sonar_spec, p.scene, me.position, me.heading, &mut self.sonar);
-        radar_step(&self.radar_spec, &mut self.radar, p.scene, p.ego, p.dt * DECISION_PERIOD as f64);
+        sonar_scan(
+            &self.sonar_spec,
+            p.scene,
+            me.position,
+            me.heading,
+            &mut self.sonar,
+        );
+        radar_step(
+            &self.radar_spec,
+            &mut self.radar,
+            p.scene,
+            p.ego,
+            p.dt * DECISION_PERIOD as f64,
+        );
         observe(
             &ObservationInput {
                 collision: p.collision,

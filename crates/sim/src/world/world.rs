@@ -406,7 +406,11 @@ impl World {
                     if !(radius.is_finite() && radius > 0.0) {
                         return Err(invalid(key("controller.radius"), "allowed > 0 m"));
                     }
-                    let file = if path.is_absolute() { path } else { base.join(path) };
+                    let file = if path.is_absolute() {
+                        path
+                    } else {
+                        base.join(path)
+                    };
                     let policy = crate::policy::Policy::load(&file)
                         .map_err(|e| invalid(key("controller.path"), e))?;
                     Box::new(

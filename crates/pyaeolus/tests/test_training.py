@@ -1,0 +1,71 @@
+"""Training: Stable-Baselines3 runs on the adapter, and our PPO learns an easy task."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+
+import aeolus  # noqa: E402
+
+# One vessel per area, no islands, no traffic, calm water, waypoints 40 m or more away in
+# 200 m areas, episodes of 30 s.
+EASY = dict(
+    grid=3,
+    agents_per_area=1,
+    islands=False,
+    sea={"calm": {}},
+    area_size=200.0,
+    min_waypoint_distance=40.0,
+    spawn_margin=30.0,
+    max_steps=1500,
+)
+
+
+def test_stable_baselines3_ppo_trains_on_the_adapter():
+    sb3 = pytest.importorskip("stable_baselines3")
+    from aeolus.sb3 import SB3VecEnv
+
+    env = SB3VecEnv(grid=2, agents_per_area=1, islands=False, sea={"calm": {}})
+    model = sb3.PPO("MlpPolicy", env, n_steps=128, batch_size=256, n_epochs=2, seed=0, device="cpu")
+    model.learn(total_timesteps=2048)
+    actions, _ = model.predict(env.reset(), deterministic=True)
+    assert actions.shape == (4, 2)
+
+
+def run_random(env, decisions, seed=0):
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    returns, reached, running = [], 0, np.zeros(env.num_envs)
+    for _ in range(decisions):
+        _, r, term, trunc, _ = env.step(rng.uniform(-1, 1, (env.num_envs, 2)))
+        running += r
+        for i in np.flatnonzero(term | trunc):
+            returns.append(running[i])
+            reached += int(term[i] and r[i] > 1.0)
+            running[i] = 0.0
+    return float(np.mean(returns)), reached / max(1, len(returns))
+
+
+def test_ppo_learns_to_reach_waypoints_better_than_a_random_policy():
+    from aeolus.train.trainer import PPOConfig, train
+
+    random_return, random_success = run_random(aeolus.VecEnv(**EASY), 1500)
+    config = PPOConfig(
+        total_steps=450_000,
+        learning_rate=1e-3,
+        gamma=0.99,
+        gae_lambda=0.95,
+        hidden=[64, 64],
+        buffer_size=4096,
+        batch_size=512,
+        epochs=5,
+        seed=0,
+    )
+    history = train(aeolus.VecEnv(**EASY), config)["history"]
+    last = history[-8:]
+    learned_return = float(np.nanmean([h["mean_return"] for h in last]))
+    learned_success = float(np.mean([h["success_rate"] for h in last]))
+    print(f"random: return {random_return:.2f}, success {random_success:.3f}; "
+          f"PPO: return {learned_return:.2f}, success {learned_success:.3f}")
+    assert learned_return > random_return + 15.0
+    assert learned_success > max(0.05, 3.0 * random_success)
