@@ -69,3 +69,25 @@ def test_ppo_learns_to_reach_waypoints_better_than_a_random_policy():
           f"PPO: return {learned_return:.2f}, success {learned_success:.3f}")
     assert learned_return > random_return + 15.0
     assert learned_success > max(0.05, 3.0 * random_success)
+
+
+def test_the_training_command_logs_checkpoints_exports_and_resumes(tmp_path):
+    from aeolus.train.trainer import main
+
+    config = tmp_path / "scene.toml"
+    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n')
+    out = tmp_path / "run"
+    args = ["--config", str(config), "--out", str(out), "--hidden", "16", "16",
+            "--buffer-size", "128", "--batch-size", "64", "--checkpoint-every", "1"]
+    assert main(args + ["--total-steps", "256"]) == 0
+    assert (out / "checkpoint.pt").exists() and (out / "policy.safetensors").exists()
+    assert any((out / "tb").iterdir()), "no TensorBoard events"
+    first = torch.load(out / "checkpoint.pt", weights_only=False)
+    assert first["steps"] == 256
+    # Resuming continues from the checkpoint's step count to the new total.
+    assert main(args + ["--total-steps", "512", "--resume"]) == 0
+    assert torch.load(out / "checkpoint.pt", weights_only=False)["steps"] == 512
+    # The exported policy runs in Rust.
+    obs = aeolus.VecEnv(config).reset(seed=0)[0]
+    actions = aeolus.Policy(str(out / "policy.safetensors")).act(obs)
+    assert actions.shape == (2, 2) and np.all(np.abs(actions) <= 1.0)
