@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace on a fresh machine: formatting, lints, the Rust tests
 # (optimised: the statistical ocean tests synthesise many seas), a smoke run of each
-# criterion bench, and the Python package: its wheel built with maturin in a virtual
+# criterion bench, the GPU ocean's parity test on wgpu (Mesa's software Vulkan, installed
+# when apt is there and it is missing), and the Python package: its wheel built with maturin in a virtual
 # environment and its pytest suite. It installs what it needs itself.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,8 +25,9 @@ done
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
-step "cargo clippy --workspace -- -D warnings"
+step "cargo clippy --workspace -- -D warnings (and the GPU ocean's feature)"
 cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy -p aeolus-ocean -p aeolus-sim --all-targets --features aeolus-ocean/gpu,aeolus-sim/gpu -- -D warnings
 
 step "benches, one quick pass each (cargo bench -- --test)"
 cargo bench --workspace --exclude aeolus-pyaeolus -- --test
@@ -36,6 +38,22 @@ set +e
 cargo test --release --workspace --exclude aeolus-pyaeolus 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
+
+step "GPU ocean: the parity test on wgpu (Mesa's software Vulkan where there is no GPU)"
+if command -v apt-get >/dev/null 2>&1 && ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
+    apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 \
+        || { apt-get update -qq && apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null; } \
+        || echo "could not install mesa-vulkan-drivers and libvulkan1"
+fi
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d)}
+chmod 700 "$XDG_RUNTIME_DIR"
+export MESA_SHADER_CACHE_DIR=$PWD/target/mesa-shader-cache
+mkdir -p "$MESA_SHADER_CACHE_DIR"
+set +e
+cargo test --release -p aeolus-ocean --features gpu --test gpu_matches_cpu -- --nocapture 2>&1 | tee -a "$log"
+gpu_status=${PIPESTATUS[0]}
+set -e
+if [ "$status" -eq 0 ]; then status=$gpu_status; fi
 read -r passed failed < <(awk '/^test result:/ {
     for (i = 1; i < NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i }
 } END { print p + 0, f + 0 }' "$log")

@@ -72,5 +72,50 @@ fn ocean_query(c: &mut Criterion) {
     group.finish();
 }
 
+/// The GPU engine (feature `gpu`): 3 cascades of 256² and 512², all fields, with and without
+/// the readback. Skipped, with a line saying so, where no adapter exists.
+#[cfg(feature = "gpu")]
+fn ocean_update_gpu(c: &mut Criterion) {
+    use aeolus_ocean::gpu::{AdapterChoice, GpuSynthesis};
+    let mut group = c.benchmark_group("ocean_update_gpu");
+    for grid in [256usize, 512] {
+        let params = OceanParams {
+            grid,
+            ..OceanParams::default()
+        };
+        let spectrum = OceanSpectrum::new(&params).expect("valid parameters");
+        let mut gpu = match GpuSynthesis::new(&spectrum, AdapterChoice::Any) {
+            Ok(g) => g,
+            Err(e) => {
+                println!("skipped: {e}");
+                return;
+            }
+        };
+        let name = gpu.adapter().name.clone();
+        let mut field = CpuSynthesis::new_field(&spectrum);
+        let mut t = 0.0;
+        group.bench_function(format!("3x{grid} all fields, no readback ({name})"), |b| {
+            b.iter(|| {
+                t += 0.02;
+                gpu.dispatch(black_box(t)).expect("GPU update")
+            })
+        });
+        group.bench_function(
+            format!("3x{grid} all fields, with readback ({name})"),
+            |b| {
+                b.iter(|| {
+                    t += 0.02;
+                    gpu.synthesize(black_box(t), &mut field)
+                        .expect("GPU update")
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+#[cfg(feature = "gpu")]
+criterion_group!(benches, ocean_update, ocean_query, ocean_update_gpu);
+#[cfg(not(feature = "gpu"))]
 criterion_group!(benches, ocean_update, ocean_query);
 criterion_main!(benches);

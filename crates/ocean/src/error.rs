@@ -13,6 +13,15 @@ pub enum OceanError {
         /// What the field accepts.
         allowed: String,
     },
+    /// The GPU backend was asked for and no suitable adapter exists.
+    #[error("no GPU adapter for the ocean: {tried}")]
+    NoAdapter {
+        /// What was tried and found.
+        tried: String,
+    },
+    /// The GPU failed during an update.
+    #[error("GPU ocean: {0}")]
+    Gpu(String),
 }
 
 impl OceanError {

@@ -43,6 +43,8 @@ pub mod cascade;
 mod dispersion;
 mod error;
 mod field;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 mod ocean;
 mod ocean_spectrum;
 mod params;
@@ -59,9 +61,9 @@ pub use field::{
     CascadeField, FieldPair, LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SHEAR, LANE_SLOPE, LANE_STRETCH,
     LANE_VELOCITY, OceanField, QueryNode,
 };
-pub use ocean::Ocean;
+pub use ocean::{Engine, Ocean};
 pub use ocean_spectrum::{CascadeSpectrum, OceanSpectrum, WaveMode};
-pub use params::{OceanParams, SpectrumKind};
+pub use params::{Backend, OceanParams, SpectrumKind};
 pub use spectrum::Spectrum;
 pub use spreading::Spreading;
 pub use surface::{

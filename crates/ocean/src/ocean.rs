@@ -1,8 +1,73 @@
 //! A ready-to-use ocean: spectrum, engine and field bundled, with `pub` access to each.
 
 use crate::{
-    CpuSynthesis, OceanError, OceanField, OceanParams, OceanSpectrum, SurfaceSample, WaterSurface,
+    Backend, CpuSynthesis, OceanError, OceanField, OceanParams, OceanSpectrum, SurfaceSample,
+    WaterSurface,
 };
+
+/// The synthesis engine of an [`Ocean`]: rustfft on the CPU, or wgpu compute.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Engine {
+    /// [`CpuSynthesis`].
+    Cpu(CpuSynthesis),
+    /// [`crate::gpu::GpuSynthesis`] (boxed: it holds the device).
+    #[cfg(feature = "gpu")]
+    Gpu(Box<crate::gpu::GpuSynthesis>),
+}
+
+impl Engine {
+    /// The engine `backend` asks for; an error names what was tried when the GPU is asked
+    /// for and none can be had.
+    pub fn new(spectrum: &OceanSpectrum, backend: Backend) -> Result<Self, OceanError> {
+        match backend {
+            Backend::Cpu => Ok(Self::Cpu(CpuSynthesis::new(spectrum))),
+            #[cfg(feature = "gpu")]
+            Backend::Gpu => Ok(Self::Gpu(Box::new(crate::gpu::GpuSynthesis::new(
+                spectrum,
+                crate::gpu::AdapterChoice::Any,
+            )?))),
+            #[cfg(feature = "gpu")]
+            Backend::Auto => Ok(
+                match crate::gpu::GpuSynthesis::new(
+                    spectrum,
+                    crate::gpu::AdapterChoice::HardwareOnly,
+                ) {
+                    Ok(g) => Self::Gpu(Box::new(g)),
+                    Err(_) => Self::Cpu(CpuSynthesis::new(spectrum)),
+                },
+            ),
+            #[cfg(not(feature = "gpu"))]
+            Backend::Gpu => Err(OceanError::NoAdapter {
+                tried: "nothing: aeolus-ocean was built without its `gpu` feature".into(),
+            }),
+            #[cfg(not(feature = "gpu"))]
+            Backend::Auto => Ok(Self::Cpu(CpuSynthesis::new(spectrum))),
+        }
+    }
+
+    /// Writes the fields of `spectrum` at `t` into `field`. A GPU that fails mid-run hands
+    /// over to a CPU engine (with a warning on stderr) rather than stopping the simulation.
+    pub fn synthesize(&mut self, spectrum: &OceanSpectrum, t: f64, field: &mut OceanField) {
+        match self {
+            Self::Cpu(c) => c.synthesize(spectrum, t, field),
+            #[cfg(feature = "gpu")]
+            Self::Gpu(g) => {
+                if let Err(e) = g.synthesize(t, field) {
+                    eprintln!("warning: {e}; the ocean continues on the CPU");
+                    let mut cpu = CpuSynthesis::new(spectrum);
+                    cpu.synthesize(spectrum, t, field);
+                    *self = Self::Cpu(cpu);
+                }
+            }
+        }
+    }
+
+    /// Whether this is the GPU engine.
+    pub fn is_gpu(&self) -> bool {
+        !matches!(self, Self::Cpu(_))
+    }
+}
 
 /// The spectral ocean on the CPU: [`OceanSpectrum`] (model), [`CpuSynthesis`] (scratch) and
 /// [`OceanField`] (data at the last update), all public, hiding nothing.
@@ -11,7 +76,7 @@ pub struct Ocean {
     /// The time-invariant sea.
     pub spectrum: OceanSpectrum,
     /// The FFT engine.
-    pub engine: CpuSynthesis,
+    pub engine: Engine,
     /// The fields at `field.time`.
     pub field: OceanField,
     /// The simulation time queries answer for, s: `field.time`, or later when
@@ -20,14 +85,22 @@ pub struct Ocean {
 }
 
 impl Ocean {
-    /// Builds the sea of `params` and synthesises it at t = 0.
+    /// Builds the sea of `params` on the backend it names and synthesises it at t = 0.
     pub fn new(params: &OceanParams) -> Result<Self, OceanError> {
-        Ok(Self::from_spectrum(OceanSpectrum::new(params)?))
+        let spectrum = OceanSpectrum::new(params)?;
+        let engine = Engine::new(&spectrum, params.backend)?;
+        Ok(Self::with_engine(spectrum, engine))
     }
 
-    /// Wraps an existing spectrum (for example [`OceanSpectrum::from_modes`]), at t = 0.
+    /// Wraps an existing spectrum (for example [`OceanSpectrum::from_modes`]), at t = 0, on
+    /// the CPU.
     pub fn from_spectrum(spectrum: OceanSpectrum) -> Self {
-        let mut engine = CpuSynthesis::new(&spectrum);
+        let engine = Engine::Cpu(CpuSynthesis::new(&spectrum));
+        Self::with_engine(spectrum, engine)
+    }
+
+    /// Wraps a spectrum and an engine, synthesised at t = 0.
+    pub fn with_engine(spectrum: OceanSpectrum, mut engine: Engine) -> Self {
         let mut field = CpuSynthesis::new_field(&spectrum);
         engine.synthesize(&spectrum, 0.0, &mut field);
         Self {

@@ -29,6 +29,21 @@ impl SpectrumKind {
     }
 }
 
+/// Where the ocean is synthesised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    /// rustfft on the CPU. Default.
+    #[default]
+    Cpu,
+    /// wgpu compute on any adapter wgpu offers, a software one included (the `gpu`
+    /// feature); an error naming what was tried where there is none.
+    Gpu,
+    /// The GPU when wgpu offers a real (non-CPU) adapter and the `gpu` feature is built,
+    /// else the CPU.
+    Auto,
+}
+
 /// Everything that defines a sea: spectrum, wind, fetch, depth, resolution and seed.
 ///
 /// All quantities are SI. The world frame is the project's: x east, y north, z up
@@ -80,6 +95,9 @@ pub struct OceanParams {
     /// with 0.1 s), while the velocity is held. 0 synthesises at every step. Default 0.1;
     /// allowed [0, 1].
     pub update_interval: f64,
+    /// Where the fields are synthesised. Default `cpu`; `gpu` and `auto` need the `gpu`
+    /// feature of aeolus-ocean.
+    pub backend: Backend,
 }
 
 impl Default for OceanParams {
@@ -100,6 +118,7 @@ impl Default for OceanParams {
             water_density: 1025.0,
             surface_tension: 0.074,
             update_interval: 0.1,
+            backend: Backend::Cpu,
         }
     }
 }

@@ -5,6 +5,7 @@ use aeolus_ocean::{Ocean, OceanError, OceanParams};
 fn field_of(err: OceanError) -> String {
     match err {
         OceanError::InvalidParameter { field, .. } => field,
+        other => panic!("not a parameter error: {other}"),
     }
 }
 
@@ -139,4 +140,18 @@ fn toml_round_trips_and_rejects_unknown_keys() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("bretschneider"), "{err}");
+}
+
+#[cfg(not(feature = "gpu"))]
+#[test]
+fn asking_for_the_gpu_without_its_feature_is_a_clear_error() {
+    let params = aeolus_ocean::OceanParams {
+        backend: aeolus_ocean::Backend::Gpu,
+        ..Default::default()
+    };
+    let err = aeolus_ocean::Ocean::new(&params).unwrap_err().to_string();
+    assert!(err.contains("without its `gpu` feature"), "{err}");
+    let parsed: aeolus_ocean::OceanParams = toml::from_str("backend = \"auto\"").unwrap();
+    assert_eq!(parsed.backend, aeolus_ocean::Backend::Auto);
+    assert!(toml::from_str::<aeolus_ocean::OceanParams>("backend = \"tpu\"").is_err());
 }

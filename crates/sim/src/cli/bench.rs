@@ -15,6 +15,23 @@ pub enum BenchCommand {
     /// The 32-agent training scene (ocean, hull forces, rapier, sonar, radar,
     /// observations, rewards) under the waypoint autopilot.
     TrainScene(TrainSceneBench),
+    /// Ocean updates (3 cascades, all fields) on the CPU or the GPU: ms per update with and
+    /// without the readback physics needs, and the adapter.
+    Ocean(OceanBench),
+}
+
+/// Options of `aeolus bench ocean`.
+#[derive(Debug, Args)]
+pub struct OceanBench {
+    /// `cpu` or `gpu` (the GPU needs a build with `--features gpu`).
+    #[arg(long, default_value = "cpu")]
+    backend: String,
+    /// Grid points per side of each cascade.
+    #[arg(long, default_value_t = 256)]
+    grid: usize,
+    /// Updates to time (after 3 warm-up updates).
+    #[arg(long, default_value_t = 50)]
+    updates: u32,
 }
 
 /// Options of `aeolus bench train-scene`.
@@ -54,6 +71,7 @@ pub fn run(cmd: BenchCommand) -> Result<(), String> {
     let args = match cmd {
         BenchCommand::World(args) => args,
         BenchCommand::TrainScene(b) => return train_scene(b),
+        BenchCommand::Ocean(b) => return ocean(b),
     };
     if args.steps == 0 {
         return Err("invalid bench: --steps must be at least 1".into());
@@ -123,6 +141,67 @@ fn train_scene(b: TrainSceneBench) -> Result<(), String> {
             "sensors_rewards_observations": 1e3 * (wall - t.sea_s - t.vessels_s - t.physics_s) / physics_steps as f64,
         },
         "peak_rss_mb": peak_rss().map(|b| b as f64 / 1048576.0),
+    });
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
+    );
+    Ok(())
+}
+
+fn ocean(b: OceanBench) -> Result<(), String> {
+    use aeolus_ocean::{Backend, Engine, OceanParams, OceanSpectrum};
+    let backend = match b.backend.as_str() {
+        "cpu" => Backend::Cpu,
+        "gpu" => Backend::Gpu,
+        other => return Err(format!("invalid --backend `{other}`: allowed cpu or gpu")),
+    };
+    let params = OceanParams {
+        grid: b.grid,
+        backend,
+        ..OceanParams::default()
+    };
+    let spectrum = OceanSpectrum::new(&params).map_err(|e| e.to_string())?;
+    let mut engine = Engine::new(&spectrum, backend).map_err(|e| e.to_string())?;
+    let mut field = aeolus_ocean::CpuSynthesis::new_field(&spectrum);
+    let n = b.updates.max(1);
+    for k in 0..3 {
+        engine.synthesize(&spectrum, k as f64, &mut field);
+    }
+    let start = Instant::now();
+    for k in 0..n {
+        engine.synthesize(&spectrum, 10.0 + 0.1 * k as f64, &mut field);
+    }
+    let with_readback = start.elapsed().as_secs_f64() * 1e3 / n as f64;
+    // Without readback: the GPU's work alone (on the CPU there is nothing to read back).
+    #[allow(unused_mut)]
+    let mut without_readback = with_readback;
+    #[allow(unused_mut)]
+    let mut adapter = serde_json::Value::Null;
+    #[cfg(feature = "gpu")]
+    if let Engine::Gpu(g) = &mut engine {
+        let start = Instant::now();
+        for k in 0..n {
+            g.dispatch(20.0 + 0.1 * k as f64)
+                .map_err(|e| e.to_string())?;
+        }
+        without_readback = start.elapsed().as_secs_f64() * 1e3 / n as f64;
+        let info = g.adapter();
+        adapter = serde_json::json!({
+            "name": info.name,
+            "backend": format!("{:?}", info.backend),
+            "device_type": format!("{:?}", info.device_type),
+        });
+    }
+    let report = serde_json::json!({
+        "backend": b.backend,
+        "adapter": adapter,
+        "grid": b.grid,
+        "cascades": params.cascade_sizes.len(),
+        "updates": n,
+        "ms_per_update_with_readback": with_readback,
+        "ms_per_update_without_readback": without_readback,
+        "updates_per_s_without_readback": 1e3 / without_readback,
     });
     println!(
         "{}",

@@ -40,7 +40,9 @@ impl Sea {
                 let mut ocean = Ocean::new(&params)?;
                 // Cascades are synthesised in parallel on the world's rayon pool; the result is
                 // bit-identical whatever the thread count (tested in aeolus-ocean).
-                ocean.engine.parallel = true;
+                if let aeolus_ocean::Engine::Cpu(cpu) = &mut ocean.engine {
+                    cpu.parallel = true;
+                }
                 (Sea::Waves(Box::new(ocean)), wind)
             }
         })

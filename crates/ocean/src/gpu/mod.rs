@@ -1,0 +1,427 @@
+//! The spectral ocean on the GPU through wgpu compute (feature `gpu`): the same fields as
+//! [`crate::CpuSynthesis`], from the same [`OceanSpectrum`], written into the same
+//! [`OceanField`] that physics queries.
+//!
+//! The context (device, queue, pipelines, bind groups, buffers) is built once; an update
+//! writes one uniform, records the dispatches — time evolution and packing
+//! (`evolve.wgsl`), log₂N radix-2 Stockham stages along rows (`fft.wgsl`), a transpose
+//! (`transpose.wgsl`), log₂N stages again — copies the result to a staging buffer and reads
+//! it back. No allocation per update on either side.
+
+use std::sync::mpsc;
+
+use rustfft::num_complex::Complex32;
+use wgpu::util::DeviceExt;
+
+use crate::{OceanError, OceanField, OceanSpectrum};
+
+/// Uniforms of `evolve.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct EvolveParams {
+    n: u32,
+    cascades: u32,
+    pairs: u32,
+    velocity: u32,
+    lambda: f32,
+    t_hi: f32,
+    t_lo: f32,
+    _pad: f32,
+}
+
+/// One wave-number node of `evolve.wgsl` (48 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+struct Mode {
+    h0: [f32; 2],
+    h0_minus_conj: [f32; 2],
+    cycles_hi: f32,
+    cycles_lo: f32,
+    omega: f32,
+    kx: f32,
+    ky: f32,
+    inv_k: f32,
+    _pad: [f32; 2],
+}
+
+/// Uniforms of one `fft.wgsl` stage.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct Stage {
+    n: u32,
+    ns: u32,
+    lines: u32,
+    _pad: u32,
+}
+
+/// Uniforms of `transpose.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct Shape {
+    n: u32,
+    batches: u32,
+    _pad: [u32; 2],
+}
+
+/// `x` rounded to its 12 most significant bits, and the rest: a product of two such
+/// heads is exact in f32 (24 bits).
+fn split12(x: f64) -> (f32, f32) {
+    if x == 0.0 || !x.is_finite() {
+        return (x as f32, 0.0);
+    }
+    let e = x.abs().log2().floor() as i32;
+    let q = 2f64.powi(e - 11);
+    let hi = (x / q).round() * q;
+    (hi as f32, (x - hi) as f32)
+}
+
+/// Which adapters a GPU ocean may run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AdapterChoice {
+    /// Any adapter wgpu offers, a CPU (software) one included: for tests on Mesa's lavapipe.
+    Any,
+    /// Only a real GPU (integrated, discrete or virtual), never a CPU rasteriser.
+    HardwareOnly,
+}
+
+/// The GPU engine: device and everything an update needs, created once.
+pub struct GpuSynthesis {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    n: usize,
+    cascades: usize,
+    pairs: usize,
+    velocity: bool,
+    lambda: f32,
+    params: wgpu::Buffer,
+    evolve: (wgpu::ComputePipeline, wgpu::BindGroup),
+    fft: wgpu::ComputePipeline,
+    /// Per stage: bind groups reading A (writing B) and reading B (writing A).
+    stages: Vec<[wgpu::BindGroup; 2]>,
+    transpose: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
+    work: [wgpu::Buffer; 2],
+    staging: wgpu::Buffer,
+    host: Vec<[f32; 2]>,
+}
+
+impl std::fmt::Debug for GpuSynthesis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuSynthesis")
+            .field("adapter", &self.info.name)
+            .field("backend", &self.info.backend)
+            .field("n", &self.n)
+            .field("cascades", &self.cascades)
+            .finish()
+    }
+}
+
+fn groups(invocations: usize) -> (u32, u32) {
+    let g = invocations.div_ceil(64);
+    let x = g.min(65_535);
+    (x as u32, g.div_ceil(x) as u32)
+}
+
+impl GpuSynthesis {
+    /// Builds the GPU context for `spectrum` on the first adapter `choice` allows; an error
+    /// (never a panic) names what was tried when there is none.
+    pub fn new(spectrum: &OceanSpectrum, choice: AdapterChoice) -> Result<Self, OceanError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        let tried: Vec<String> = adapters
+            .iter()
+            .map(|a| {
+                let i = a.get_info();
+                format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type)
+            })
+            .collect();
+        let adapter = adapters
+            .into_iter()
+            .filter(|a| {
+                choice == AdapterChoice::Any || a.get_info().device_type != wgpu::DeviceType::Cpu
+            })
+            .min_by_key(|a| match a.get_info().device_type {
+                wgpu::DeviceType::DiscreteGpu => 0,
+                wgpu::DeviceType::IntegratedGpu => 1,
+                wgpu::DeviceType::VirtualGpu => 2,
+                wgpu::DeviceType::Other => 3,
+                wgpu::DeviceType::Cpu => 4,
+            })
+            .ok_or_else(|| OceanError::NoAdapter {
+                tried: if tried.is_empty() {
+                    "no adapter on any wgpu backend (Vulkan, Metal, DX12, GL)".into()
+                } else {
+                    format!("only CPU adapters: {}", tried.join(", "))
+                },
+            })?;
+        let info = adapter.get_info();
+        let n = spectrum.params.grid;
+        let cascades = spectrum.cascades.len();
+        let velocity = spectrum.params.particle_velocity;
+        let pairs = if velocity { 6 } else { 4 };
+        let nodes = n * n;
+        let bytes = (cascades * pairs * nodes * 8) as u64;
+        let mut limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
+        limits.max_storage_buffer_binding_size = limits
+            .max_storage_buffer_binding_size
+            .max(bytes.min(adapter.limits().max_storage_buffer_binding_size));
+        limits.max_buffer_size = limits
+            .max_buffer_size
+            .max(bytes.min(adapter.limits().max_buffer_size));
+        limits.max_compute_workgroups_per_dimension =
+            adapter.limits().max_compute_workgroups_per_dimension;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("aeolus ocean"),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| OceanError::NoAdapter {
+            tried: format!("{} refused a device: {e}", info.name),
+        })?;
+
+        // The spectrum, expanded from the compact rows to full N × N per cascade.
+        let mut modes = vec![Mode::default(); cascades * nodes];
+        for (c, cs) in spectrum.cascades.iter().enumerate() {
+            for r in 0..cs.rows() {
+                let my = cs.row_index(r);
+                for mx in 0..n {
+                    let i = r * n + mx;
+                    let (hi, lo) = split12(cs.omega[i] / std::f64::consts::TAU);
+                    modes[c * nodes + my * n + mx] = Mode {
+                        h0: [cs.h0[i].re, cs.h0[i].im],
+                        h0_minus_conj: [cs.h0_minus_conj[i].re, cs.h0_minus_conj[i].im],
+                        cycles_hi: hi,
+                        cycles_lo: lo,
+                        omega: cs.omega[i] as f32,
+                        kx: cs.kx[i],
+                        ky: cs.ky[i],
+                        inv_k: cs.inv_k[i],
+                        _pad: [0.0; 2],
+                    };
+                }
+            }
+        }
+        let modes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("spectrum"),
+            contents: bytemuck::cast_slice(&modes),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("evolve params"),
+            size: std::mem::size_of::<EvolveParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let work = [0, 1].map(|k| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(if k == 0 { "work A" } else { "work B" }),
+                size: bytes,
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_SRC
+                    | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
+        let staging = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let pipeline = |source: wgpu::ShaderModuleDescriptor<'_>, name: &str| {
+            let module = device.create_shader_module(source);
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(name),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        let evolve = pipeline(wgpu::include_wgsl!("evolve.wgsl"), "evolve");
+        let fft = pipeline(wgpu::include_wgsl!("fft.wgsl"), "fft");
+        let transpose = pipeline(wgpu::include_wgsl!("transpose.wgsl"), "transpose");
+        let bind = |p: &wgpu::ComputePipeline, entries: [&wgpu::Buffer; 3]| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: None,
+                layout: &p.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: entries[0].as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: entries[1].as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: entries[2].as_entire_binding(),
+                    },
+                ],
+            })
+        };
+        let evolve_group = bind(&evolve, [&params, &modes, &work[0]]);
+        let uniform = |contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: None,
+                contents,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let log2n = n.trailing_zeros();
+        let lines = (cascades * pairs * n) as u32;
+        let stages = (0..log2n)
+            .map(|s| {
+                let u = uniform(bytemuck::bytes_of(&Stage {
+                    n: n as u32,
+                    ns: 1 << s,
+                    lines,
+                    _pad: 0,
+                }));
+                [
+                    bind(&fft, [&u, &work[0], &work[1]]),
+                    bind(&fft, [&u, &work[1], &work[0]]),
+                ]
+            })
+            .collect();
+        let shape = uniform(bytemuck::bytes_of(&Shape {
+            n: n as u32,
+            batches: (cascades * pairs) as u32,
+            _pad: [0; 2],
+        }));
+        let transpose_groups = [
+            bind(&transpose, [&shape, &work[0], &work[1]]),
+            bind(&transpose, [&shape, &work[1], &work[0]]),
+        ];
+        Ok(Self {
+            evolve: (evolve, evolve_group),
+            fft,
+            stages,
+            transpose: (transpose, transpose_groups),
+            device,
+            queue,
+            info,
+            n,
+            cascades,
+            pairs,
+            velocity,
+            lambda: spectrum.params.choppiness as f32,
+            params,
+            work,
+            staging,
+            host: vec![[0.0; 2]; cascades * pairs * nodes],
+        })
+    }
+
+    /// The adapter in use (name, backend, device type).
+    pub fn adapter(&self) -> &wgpu::AdapterInfo {
+        &self.info
+    }
+
+    /// Records the whole update at time `t` into one command buffer; returns which work
+    /// buffer holds the fields.
+    fn encode(&self, t: f64) -> (wgpu::CommandBuffer, usize) {
+        let (t_hi, t_lo) = split12(t);
+        let params = EvolveParams {
+            n: self.n as u32,
+            cascades: self.cascades as u32,
+            pairs: self.pairs as u32,
+            velocity: u32::from(self.velocity),
+            lambda: self.lambda,
+            t_hi,
+            t_lo,
+            _pad: 0.0,
+        };
+        self.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        let nodes = self.n * self.n;
+        let batches = self.cascades * self.pairs;
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let mut current = 0usize; // which work buffer holds the data
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.evolve.0);
+            pass.set_bind_group(0, &self.evolve.1, &[]);
+            let (x, y) = groups(self.cascades * nodes);
+            pass.dispatch_workgroups(x, y, 1);
+            let butterflies = groups(batches * nodes / 2);
+            let whole = groups(batches * nodes);
+            for axis in 0..2 {
+                pass.set_pipeline(&self.fft);
+                for stage in &self.stages {
+                    pass.set_bind_group(0, &stage[current], &[]);
+                    pass.dispatch_workgroups(butterflies.0, butterflies.1, 1);
+                    current = 1 - current;
+                }
+                if axis == 0 {
+                    pass.set_pipeline(&self.transpose.0);
+                    pass.set_bind_group(0, &self.transpose.1[current], &[]);
+                    pass.dispatch_workgroups(whole.0, whole.1, 1);
+                    current = 1 - current;
+                }
+            }
+        }
+        encoder.copy_buffer_to_buffer(
+            &self.work[current],
+            0,
+            &self.staging,
+            0,
+            self.staging.size(),
+        );
+        (encoder.finish(), current)
+    }
+
+    /// Runs the update at time `t` (s) on the GPU and waits for it, without reading the
+    /// fields back (for benchmarks of the GPU work alone).
+    pub fn dispatch(&mut self, t: f64) -> Result<(), OceanError> {
+        let (commands, _) = self.encode(t);
+        self.queue.submit([commands]);
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| OceanError::Gpu(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Writes the fields of `spectrum` at time `t` (s) into `field`, like
+    /// [`crate::CpuSynthesis::synthesize`]: dispatch, read back, unpack.
+    pub fn synthesize(&mut self, t: f64, field: &mut OceanField) -> Result<(), OceanError> {
+        let (commands, _) = self.encode(t);
+        self.queue.submit([commands]);
+        let slice = self.staging.slice(..);
+        let (tx, rx) = mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| OceanError::Gpu(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| OceanError::Gpu(e.to_string()))?
+            .map_err(|e| OceanError::Gpu(e.to_string()))?;
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| OceanError::Gpu(e.to_string()))?;
+            self.host.copy_from_slice(bytemuck::cast_slice(&data));
+        }
+        self.staging.unmap();
+        let nodes = self.n * self.n;
+        for (c, cascade) in field.cascades.iter_mut().enumerate() {
+            for p in 0..self.pairs {
+                let start = (c * self.pairs + p) * nodes;
+                for (dst, v) in cascade.pairs[p]
+                    .iter_mut()
+                    .zip(&self.host[start..start + nodes])
+                {
+                    *dst = Complex32::new(v[0], v[1]);
+                }
+            }
+            cascade.interleave();
+        }
+        field.time = t;
+        Ok(())
+    }
+}
