@@ -124,9 +124,18 @@ impl Ocean {
     pub fn advance(&mut self, t: f64) -> bool {
         let since = t - self.field.time;
         // Steps accumulate Δt in floating point: a whisker below the interval counts.
-        let due = since < 0.0 || since >= self.spectrum.params.update_interval - 1e-9;
+        let interval = self.spectrum.params.update_interval;
+        let due = since < 0.0 || since >= interval - 1e-9;
         if due {
             self.update(t);
+            // On the GPU the next update is launched now and read back when it is due, an
+            // interval of physics later: the step never waits on a GPU it just started.
+            #[cfg(feature = "gpu")]
+            if let Engine::Gpu(g) = &mut self.engine {
+                if interval > 0.0 && g.launch(t + interval).is_err() {
+                    // A failed launch is retried synchronously at the next update.
+                }
+            }
         } else {
             self.now = t;
         }

@@ -139,3 +139,44 @@ fn the_backend_is_chosen_as_the_parameters_ask() {
         }
     }
 }
+
+#[test]
+fn a_stepped_gpu_ocean_reads_back_updates_launched_an_interval_ahead() {
+    use aeolus_ocean::{Backend, Engine, Ocean};
+    let params = OceanParams {
+        grid: 64,
+        cascade_sizes: vec![300.0, 80.0],
+        backend: Backend::Gpu,
+        update_interval: 0.1,
+        ..OceanParams::default()
+    };
+    let mut ocean = match Ocean::new(&params) {
+        Ok(o) => o,
+        Err(e) => {
+            println!("skipped: no adapter ({e})");
+            return;
+        }
+    };
+    let spec = OceanSpectrum::new(&params).unwrap();
+    let mut cpu = CpuSynthesis::new(&spec);
+    let mut reference = CpuSynthesis::new_field(&spec);
+    let dt = 0.02;
+    let mut checked = 0;
+    for step in 1..=30 {
+        let t = step as f64 * dt;
+        if ocean.advance(t) {
+            // The update for t was collected, and the next one is already in flight.
+            let Engine::Gpu(g) = &ocean.engine else {
+                panic!("not on the GPU")
+            };
+            let next = g.launched().expect("the next update launched");
+            assert!((next - (ocean.field.time + 0.1)).abs() < 1e-9, "{next}");
+            cpu.synthesize(&spec, ocean.field.time, &mut reference);
+            for (g, c) in ocean.field.cascades.iter().zip(&reference.cascades) {
+                assert!(relative_l2(&g.pairs[1], &c.pairs[1]) < 1e-5);
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 6);
+}

@@ -101,8 +101,22 @@ pub struct GpuSynthesis {
     stages: Vec<[wgpu::BindGroup; 2]>,
     transpose: (wgpu::ComputePipeline, [wgpu::BindGroup; 2]),
     work: [wgpu::Buffer; 2],
-    staging: wgpu::Buffer,
+    /// Two readback buffers: one being filled by the update in flight, one free.
+    staging: [wgpu::Buffer; 2],
+    /// The update in flight: its time, its staging buffer, and the map callback's result.
+    pending: Option<Pending>,
+    next_staging: usize,
     host: Vec<[f32; 2]>,
+}
+
+/// An update launched and not yet read back.
+#[derive(Debug)]
+struct Pending {
+    time: f64,
+    staging: usize,
+    /// Behind a mutex only so that the engine is `Sync` (physics shares the ocean across
+    /// threads); it is used from one thread.
+    mapped: std::sync::Mutex<mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
 }
 
 impl std::fmt::Debug for GpuSynthesis {
@@ -223,11 +237,13 @@ impl GpuSynthesis {
                 mapped_at_creation: false,
             })
         });
-        let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: bytes,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
+        let staging = [0, 1].map(|_| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: bytes,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
         });
         let pipeline = |source: wgpu::ShaderModuleDescriptor<'_>, name: &str| {
             let module = device.create_shader_module(source);
@@ -312,6 +328,8 @@ impl GpuSynthesis {
             params,
             work,
             staging,
+            pending: None,
+            next_staging: 0,
             host: vec![[0.0; 2]; cascades * pairs * nodes],
         })
     }
@@ -321,9 +339,9 @@ impl GpuSynthesis {
         &self.info
     }
 
-    /// Records the whole update at time `t` into one command buffer; returns which work
-    /// buffer holds the fields.
-    fn encode(&self, t: f64) -> (wgpu::CommandBuffer, usize) {
+    /// Records the whole update at time `t` into one command buffer, its result copied
+    /// into staging buffer `staging`; returns which work buffer holds the fields.
+    fn encode(&self, t: f64, staging: usize) -> (wgpu::CommandBuffer, usize) {
         let (t_hi, t_lo) = split12(t);
         let params = EvolveParams {
             n: self.n as u32,
@@ -364,20 +382,16 @@ impl GpuSynthesis {
                 }
             }
         }
-        encoder.copy_buffer_to_buffer(
-            &self.work[current],
-            0,
-            &self.staging,
-            0,
-            self.staging.size(),
-        );
+        let out = &self.staging[staging];
+        encoder.copy_buffer_to_buffer(&self.work[current], 0, out, 0, out.size());
         (encoder.finish(), current)
     }
 
     /// Runs the update at time `t` (s) on the GPU and waits for it, without reading the
     /// fields back (for benchmarks of the GPU work alone).
     pub fn dispatch(&mut self, t: f64) -> Result<(), OceanError> {
-        let (commands, _) = self.encode(t);
+        self.drain()?;
+        let (commands, _) = self.encode(t, self.next_staging);
         self.queue.submit([commands]);
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -385,29 +399,77 @@ impl GpuSynthesis {
         Ok(())
     }
 
-    /// Writes the fields of `spectrum` at time `t` (s) into `field`, like
-    /// [`crate::CpuSynthesis::synthesize`]: dispatch, read back, unpack.
+    /// Writes the fields at time `t` (s) into `field`, like
+    /// [`crate::CpuSynthesis::synthesize`]: dispatch, wait, read back, unpack. An update
+    /// already launched for `t` ([`GpuSynthesis::launch`]) is collected instead.
     pub fn synthesize(&mut self, t: f64, field: &mut OceanField) -> Result<(), OceanError> {
-        let (commands, _) = self.encode(t);
+        // Steps accumulate Δt in floating point: a launch for t ± 1 ns is the one asked for.
+        if self
+            .pending
+            .as_ref()
+            .is_none_or(|p| (p.time - t).abs() > 1e-9)
+        {
+            self.drain()?;
+            self.launch(t)?;
+        }
+        self.collect(field)
+    }
+
+    /// Launches the update at time `t` and returns at once: its fields are read back by a
+    /// later [`GpuSynthesis::collect`] (or [`GpuSynthesis::synthesize`] at the same `t`),
+    /// so the CPU goes on with physics while the GPU works — the double-buffered readback.
+    /// An update still in flight is waited for and discarded first.
+    pub fn launch(&mut self, t: f64) -> Result<(), OceanError> {
+        self.drain()?;
+        let staging = self.next_staging;
+        self.next_staging = 1 - staging;
+        let (commands, _) = self.encode(t, staging);
         self.queue.submit([commands]);
-        let slice = self.staging.slice(..);
         let (tx, rx) = mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
+        self.staging[staging]
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+        self.pending = Some(Pending {
+            time: t,
+            staging,
+            mapped: std::sync::Mutex::new(rx),
         });
+        Ok(())
+    }
+
+    /// The time of the update in flight, if any.
+    pub fn launched(&self) -> Option<f64> {
+        self.pending.as_ref().map(|p| p.time)
+    }
+
+    /// Waits for the update in flight (if it is not done) and writes its fields into
+    /// `field`. Nothing in flight is an error.
+    pub fn collect(&mut self, field: &mut OceanField) -> Result<(), OceanError> {
+        let pending = self
+            .pending
+            .take()
+            .ok_or_else(|| OceanError::Gpu("no update in flight to collect".into()))?;
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| OceanError::Gpu(e.to_string()))?;
-        rx.recv()
+        pending
+            .mapped
+            .into_inner()
+            .map_err(|e| OceanError::Gpu(e.to_string()))?
+            .recv()
             .map_err(|e| OceanError::Gpu(e.to_string()))?
             .map_err(|e| OceanError::Gpu(e.to_string()))?;
+        let buffer = &self.staging[pending.staging];
         {
-            let data = slice
+            let data = buffer
+                .slice(..)
                 .get_mapped_range()
                 .map_err(|e| OceanError::Gpu(e.to_string()))?;
             self.host.copy_from_slice(bytemuck::cast_slice(&data));
         }
-        self.staging.unmap();
+        buffer.unmap();
         let nodes = self.n * self.n;
         for (c, cascade) in field.cascades.iter_mut().enumerate() {
             for p in 0..self.pairs {
@@ -421,7 +483,21 @@ impl GpuSynthesis {
             }
             cascade.interleave();
         }
-        field.time = t;
+        field.time = pending.time;
+        Ok(())
+    }
+
+    /// Waits for and discards an update in flight.
+    fn drain(&mut self) -> Result<(), OceanError> {
+        if let Some(p) = self.pending.take() {
+            self.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| OceanError::Gpu(e.to_string()))?;
+            if let Ok(rx) = p.mapped.into_inner() {
+                let _ = rx.recv();
+            }
+            self.staging[p.staging].unmap();
+        }
         Ok(())
     }
 }
