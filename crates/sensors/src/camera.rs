@@ -7,7 +7,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::error::check;
-use crate::{RadarState, SensorError, SensorScene, Track, Weather};
+use crate::{RadarState, SensorError, SensorScene, Weather};
 
 /// The camera: a pinhole looking along the bow, stabilised in roll and pitch. Every field
 /// has a default.
@@ -387,33 +387,8 @@ pub fn fuse_detections(
         let Some((i, t)) = nearest else { continue };
         let hit = camera.position + dir * t;
         let rel = (hit - me.position).truncate();
-        let r = rel.normalize_or_zero();
-        let target = &scene.vessels[i];
-        let v = target.velocity.truncate();
-        let track = Track {
-            target: i,
-            distance: rel.length(),
-            bearing: wrap(rel.y.atan2(rel.x) - me.heading),
-            incoming: -v.dot(r),
-            orbital: v.dot(DVec2::new(r.y, -r.x)),
-            velocity: target.velocity,
-            age: 0.0,
-        };
-        match radar.tracks.iter_mut().find(|k| k.target == i) {
-            Some(k) => *k = track,
-            None => radar.tracks.push(track),
-        }
+        crate::radar::refresh(radar, scene, ego, i, rel, rel.length());
         refreshed += 1;
     }
     refreshed
-}
-
-/// Angle wrapped into (−π, π].
-fn wrap(a: f64) -> f64 {
-    let w = a.rem_euclid(std::f64::consts::TAU);
-    if w > std::f64::consts::PI {
-        w - std::f64::consts::TAU
-    } else {
-        w
-    }
 }

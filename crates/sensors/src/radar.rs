@@ -199,9 +199,24 @@ pub fn radar_step(
 
 /// Measures target `i` at hull distance `distance` into the track cache of `ego`.
 fn record(state: &mut RadarState, scene: &SensorScene<'_>, ego: usize, i: usize, distance: f64) {
+    let rel = (scene.vessels[i].position - scene.vessels[ego].position).truncate();
+    refresh(state, scene, ego, i, rel, distance);
+}
+
+/// Writes the track of target `i` into the cache of `ego`, measured along `rel` (from the
+/// ego's centre of gravity toward the point seen, horizontal) at `distance` m: the bearing,
+/// and the target's velocity split into incoming and clockwise orbital parts. Shared by
+/// the radar and the camera's fusion.
+pub(crate) fn refresh(
+    state: &mut RadarState,
+    scene: &SensorScene<'_>,
+    ego: usize,
+    i: usize,
+    rel: glam::DVec2,
+    distance: f64,
+) {
     let me = &scene.vessels[ego];
     let target = &scene.vessels[i];
-    let rel = (target.position - me.position).truncate();
     let r = rel.normalize_or_zero();
     let v = target.velocity.truncate();
     let track = Track {

@@ -40,6 +40,19 @@ enum Command {
     TrainScene(train_scene::TrainSceneArgs),
 }
 
+/// A rayon pool of `threads` workers (all cores when None); results never depend on it.
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> {
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if !(1..=1024).contains(&threads) {
+        return Err(format!("invalid --threads {threads}: allowed 1 to 1024"));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())
+}
+
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {

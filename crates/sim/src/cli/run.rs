@@ -58,16 +58,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     if let Some(seed) = args.seed {
         spec.seed = seed;
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if !(1..=1024).contains(&threads) {
-        return Err(format!("invalid --threads {threads}: allowed 1 to 1024"));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = super::thread_pool(args.threads)?;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {

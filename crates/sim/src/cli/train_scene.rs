@@ -72,16 +72,7 @@ pub fn run_scene(
     if args.steps == 0 {
         return Err("invalid --steps 0: allowed at least 1".into());
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if !(1..=1024).contains(&threads) {
-        return Err(format!("invalid --threads {threads}: allowed 1 to 1024"));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = super::thread_pool(args.threads)?;
     let base = args
         .config
         .as_deref()
