@@ -132,8 +132,9 @@ impl Ocean {
             // interval of physics later: the step never waits on a GPU it just started.
             #[cfg(feature = "gpu")]
             if let Engine::Gpu(g) = &mut self.engine {
-                if interval > 0.0 && g.launch(t + interval).is_err() {
-                    // A failed launch is retried synchronously at the next update.
+                if interval > 0.0 {
+                    // A failed launch is redone synchronously at the next update.
+                    let _ = g.launch(t + interval);
                 }
             }
         } else {

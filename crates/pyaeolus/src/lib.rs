@@ -165,8 +165,9 @@ impl Scene {
             PyArray1::from_slice(py, &b.nearest_target),
         )?;
         let terms = PyDict::new(py);
+        let rows: Vec<[f64; 14]> = b.terms.iter().map(RewardTerms::values).collect();
         for (k, name) in RewardTerms::NAMES.iter().enumerate() {
-            let column: Vec<f64> = b.terms.iter().map(|t| t.values()[k]).collect();
+            let column: Vec<f64> = rows.iter().map(|r| r[k]).collect();
             terms.set_item(*name, PyArray1::from_vec(py, column))?;
         }
         out.set_item("terms", terms)?;

@@ -340,8 +340,8 @@ impl GpuSynthesis {
     }
 
     /// Records the whole update at time `t` into one command buffer, its result copied
-    /// into staging buffer `staging`; returns which work buffer holds the fields.
-    fn encode(&self, t: f64, staging: usize) -> (wgpu::CommandBuffer, usize) {
+    /// into staging buffer `staging`.
+    fn encode(&self, t: f64, staging: usize) -> wgpu::CommandBuffer {
         let (t_hi, t_lo) = split12(t);
         let params = EvolveParams {
             n: self.n as u32,
@@ -384,14 +384,14 @@ impl GpuSynthesis {
         }
         let out = &self.staging[staging];
         encoder.copy_buffer_to_buffer(&self.work[current], 0, out, 0, out.size());
-        (encoder.finish(), current)
+        encoder.finish()
     }
 
     /// Runs the update at time `t` (s) on the GPU and waits for it, without reading the
     /// fields back (for benchmarks of the GPU work alone).
     pub fn dispatch(&mut self, t: f64) -> Result<(), OceanError> {
         self.drain()?;
-        let (commands, _) = self.encode(t, self.next_staging);
+        let commands = self.encode(t, self.next_staging);
         self.queue.submit([commands]);
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -423,7 +423,7 @@ impl GpuSynthesis {
         self.drain()?;
         let staging = self.next_staging;
         self.next_staging = 1 - staging;
-        let (commands, _) = self.encode(t, staging);
+        let commands = self.encode(t, staging);
         self.queue.submit([commands]);
         let (tx, rx) = mpsc::channel();
         self.staging[staging]

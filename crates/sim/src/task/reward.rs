@@ -144,6 +144,26 @@ impl RewardTerms {
     }
 }
 
+/// Term by term, for sums over physics steps and episodes.
+impl std::ops::AddAssign for RewardTerms {
+    fn add_assign(&mut self, b: Self) {
+        self.r_n += b.r_n;
+        self.r_s += b.r_s;
+        self.r_d += b.r_d;
+        self.r_x += b.r_x;
+        self.r_total += b.r_total;
+        self.r_col += b.r_col;
+        self.reward += b.reward;
+        self.omega += b.omega;
+        self.u_f += b.u_f;
+        self.progress += b.progress;
+        self.h_land += b.h_land;
+        self.h_c += b.h_c;
+        self.distance_penalty += b.distance_penalty;
+        self.orbital_reward += b.orbital_reward;
+    }
+}
+
 /// Eq. (60): σ_(S1,S2,S3)(x) = S1/(1 + e^{−S2·(x + S3)}).
 pub fn sigmoid(s1: f64, s2: f64, s3: f64, x: f64) -> f64 {
     s1 / (1.0 + (-s2 * (x + s3)).exp())

@@ -188,8 +188,10 @@ impl TrainingScene {
                 thickness: 1.0,
             });
         }
-        // A probe world with the terrain only, to place the vessels in open water.
-        let mut scenario = ScenarioSpec {
+        // The world is built once with the vessels parked in a row far south of the grid
+        // (1 km apart, clear of each other whatever the hull); each is then placed at a
+        // spawn in open water, which needs the world's terrain to find.
+        let scenario = ScenarioSpec {
             seed: spec.seed,
             dt: spec.dt,
             duration: 0.0,
@@ -199,24 +201,22 @@ impl TrainingScene {
             islands,
             walls,
             weather: spec.weather,
-            vessels: Vec::new(),
+            vessels: (0..n)
+                .map(|i| VesselEntry {
+                    name: format!("agent{i}"),
+                    vessel: spec.vessel.clone(),
+                    start: StartPose {
+                        x: -half + 1e3 * i as f64,
+                        y: -half - 1e4,
+                        ..Default::default()
+                    },
+                    controller: ControllerSpec::External,
+                    waypoints: Vec::new(),
+                })
+                .collect(),
         };
-        let probe = {
-            let mut s = scenario.clone();
-            s.vessels = vec![VesselEntry {
-                name: "probe".into(),
-                vessel: spec.vessel.clone(),
-                start: StartPose {
-                    x: -half - 1e4,
-                    y: -half - 1e4,
-                    ..Default::default()
-                },
-                controller: ControllerSpec::External,
-                waypoints: Vec::new(),
-            }];
-            World::new(&s, base).map_err(|e| e.to_string())?
-        };
-        let vessel = probe.vessels[0].vessel.clone();
+        let mut world = World::new(&scenario, base).map_err(|e| e.to_string())?;
+        let vessel = world.vessels[0].vessel.clone();
         let max_speed = vessel.spec.max_speed;
         let rest_z = -aeolus_hull::hydrostatics::equilibrium_draft(
             &vessel.mesh,
@@ -224,7 +224,7 @@ impl TrainingScene {
             &spec.hull_forces,
         )
         .map_err(|e| format!("vessel `{}`: {e}", spec.vessel.display()))?;
-        let clearance = 2.0 * probe.vessels[0].radius + 5.0;
+        let clearance = 2.0 * world.vessels[0].radius + 5.0;
         let mut agents = Vec::with_capacity(n);
         let mut starts: Vec<DVec2> = Vec::with_capacity(n);
         for i in 0..n {
@@ -232,7 +232,7 @@ impl TrainingScene {
             let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
             rng.set_stream(i as u64);
             let open = |p: DVec2, starts: &[DVec2]| {
-                probe.ground(p.x, p.y) < -2.0 && starts.iter().all(|s| s.distance(p) > clearance)
+                world.ground(p.x, p.y) < -2.0 && starts.iter().all(|s| s.distance(p) > clearance)
             };
             let mut start = None;
             for _ in 0..SPAWN_TRIES {
@@ -247,19 +247,7 @@ impl TrainingScene {
             })?;
             starts.push(start);
             let heading: f64 = rng.random::<f64>() * std::f64::consts::TAU;
-            scenario.vessels.push(VesselEntry {
-                name: format!("agent{i}"),
-                vessel: spec.vessel.clone(),
-                start: StartPose {
-                    x: start.x,
-                    y: start.y,
-                    z: rest_z,
-                    heading_deg: heading.to_degrees(),
-                    speed: 0.0,
-                },
-                controller: ControllerSpec::External,
-                waypoints: Vec::new(),
-            });
+            world.place_vessel(i, start.x, start.y, rest_z, heading, 0.0);
             let beam = rng.random::<f64>() * std::f64::consts::TAU;
             let mut detector_rng = ChaCha8Rng::seed_from_u64(spec.seed);
             detector_rng.set_stream((n + i) as u64);
@@ -281,7 +269,6 @@ impl TrainingScene {
                 stats: AgentStats::default(),
             });
         }
-        let world = World::new(&scenario, base).map_err(|e| e.to_string())?;
         let layout = ObservationLayout::new(spec.sonar.rays, &spec.observation);
         let max_steps = spec.episode_steps(max_speed);
         let mut scene = Self {
@@ -425,7 +412,8 @@ impl TrainingScene {
             &ObservationInput {
                 collision: self.world.vessels[i].collision.any(),
                 forward,
-                position: self.world.centre_of_gravity(i).truncate(),
+                position: (state.position + state.orientation * self.world.vessels[i].vessel.cog)
+                    .truncate(),
                 waypoint: agent.waypoint,
                 initial_distance: agent.initial_distance,
                 sonar: &agent.sonar,
@@ -475,7 +463,7 @@ impl TrainingScene {
             self.world.step();
             for i in 0..n {
                 let terms = self.reward_terms(i);
-                accumulate(&mut batch.terms[i], &terms);
+                batch.terms[i] += terms;
                 batch.rewards[i] += terms.reward as f32;
                 let agent = &mut self.agents[i];
                 agent.steps += 1;
@@ -517,7 +505,7 @@ impl TrainingScene {
                 .fold(f64::INFINITY, f64::min);
             let agent = &mut self.agents[i];
             agent.episode_return += batch.rewards[i] as f64;
-            accumulate(&mut agent.stats.terms, &batch.terms[i]);
+            agent.stats.terms += batch.terms[i];
             if terminated || truncated {
                 let s = &mut agent.stats;
                 s.episodes += 1;
@@ -538,7 +526,8 @@ impl TrainingScene {
                     && self.agents[i].collision_steps <= self.spec.collision_steps;
                 if !reached {
                     // A failed episode restarts from the previous waypoint, at rest.
-                    let p = self.agents[i].waypoint_for_restart();
+                    // (the previous waypoint: open water by construction)
+                    let p = self.agents[i].previous_waypoint;
                     let heading = self.agents[i].rng.random::<f64>() * std::f64::consts::TAU;
                     self.world
                         .place_vessel(i, p.x, p.y, self.rest_z, heading, 0.0);
@@ -556,30 +545,4 @@ impl TrainingScene {
         self.observe_all(batch);
         Ok(())
     }
-}
-
-impl Agent {
-    /// Where a failed episode restarts: the waypoint it was given before the current one
-    /// (open water by construction).
-    fn waypoint_for_restart(&self) -> DVec2 {
-        self.previous_waypoint
-    }
-}
-
-/// Adds every term of `b` into `a`.
-fn accumulate(a: &mut RewardTerms, b: &RewardTerms) {
-    a.r_n += b.r_n;
-    a.r_s += b.r_s;
-    a.r_d += b.r_d;
-    a.r_x += b.r_x;
-    a.r_total += b.r_total;
-    a.r_col += b.r_col;
-    a.reward += b.reward;
-    a.omega += b.omega;
-    a.u_f += b.u_f;
-    a.progress += b.progress;
-    a.h_land += b.h_land;
-    a.h_c += b.h_c;
-    a.distance_penalty += b.distance_penalty;
-    a.orbital_reward += b.orbital_reward;
 }

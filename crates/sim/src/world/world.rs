@@ -461,20 +461,7 @@ impl World {
 
     /// The kinematic state of vessel `i`, f64, world frame.
     pub fn body_state(&self, i: usize) -> BodyState {
-        let b = &self.physics.bodies[self.vessels[i].body];
-        let pose = b.position();
-        BodyState {
-            position: pose.translation.as_dvec3(),
-            orientation: DQuat::from_xyzw(
-                pose.rotation.x as f64,
-                pose.rotation.y as f64,
-                pose.rotation.z as f64,
-                pose.rotation.w as f64,
-            )
-            .normalize(),
-            linear_velocity: b.linvel().as_dvec3(),
-            angular_velocity: b.angvel().as_dvec3(),
-        }
+        state_of(&self.physics, &self.vessels[i])
     }
 
     /// Height of the terrain at (x, y), m (negative under water): the highest island there,
@@ -503,32 +490,8 @@ impl World {
     /// static obstacles, and every vessel (in the world's order), borrowed from the rapier
     /// sets.
     pub fn sensor_scene(&self, walls: bool) -> SensorScene<'_> {
-        let colliders = &self.physics.colliders;
         let shown: &[ColliderHandle] = if walls { &self.walls } else { &[] };
-        let obstacles = self
-            .obstacles
-            .iter()
-            .chain(shown)
-            .map(|&h| {
-                let c = &colliders[h];
-                Obstacle::new(c.shape(), *c.position())
-            })
-            .collect();
-        let vessels = (0..self.vessels.len())
-            .map(|i| {
-                let c = &colliders[self.vessels[i].collider];
-                let s = self.body_state(i);
-                VesselTarget {
-                    shape: c.shape(),
-                    pose: *c.position(),
-                    position: s.position + s.orientation * self.vessels[i].vessel.cog,
-                    velocity: s.linear_velocity,
-                    heading: self.heading(i),
-                    radius: self.vessels[i].radius,
-                }
-            })
-            .collect();
-        SensorScene::new(obstacles, vessels)
+        scene_of(&self.physics, &self.vessels, &self.obstacles, shown)
     }
 
     /// Moves vessel `i` to (x, y) with heading `heading` (rad counterclockwise from east) and
@@ -605,31 +568,21 @@ impl World {
         if !self.vessels.iter().any(|v| v.controller.perceives()) {
             return;
         }
-        let mut lifted: Vec<(usize, Box<dyn Controller>)> = Vec::new();
+        // The view borrows only the rapier sets, so the controllers can be told in place.
+        let scene = scene_of(&self.physics, &self.vessels, &self.obstacles, &self.walls);
         for (i, v) in self.vessels.iter_mut().enumerate() {
-            if v.controller.perceives() {
-                let c = std::mem::replace(&mut v.controller, Box::new(External::default()));
-                lifted.push((i, c));
+            if !v.controller.perceives() {
+                continue;
             }
-        }
-        {
-            let scene = self.sensor_scene(true);
-            for (i, c) in &mut lifted {
-                let forward = (self.body_state(*i).orientation * DVec3::X)
-                    .truncate()
-                    .normalize_or_zero();
-                c.perceive(&Perception {
-                    scene: &scene,
-                    ego: *i,
-                    forward,
-                    position: self.centre_of_gravity(*i).truncate(),
-                    collision: self.vessels[*i].collision.any(),
-                    dt,
-                });
-            }
-        }
-        for (i, c) in lifted {
-            self.vessels[i].controller = c;
+            let me = &scene.vessels[i];
+            v.controller.perceive(&Perception {
+                scene: &scene,
+                ego: i,
+                forward: DVec2::from_angle(me.heading),
+                position: me.position.truncate(),
+                collision: v.collision.any(),
+                dt,
+            });
         }
     }
 
@@ -656,6 +609,61 @@ impl World {
             self.vessels[i].collision = flags;
         }
     }
+}
+
+/// The kinematic state of vessel `v` in `physics`, f64, world frame.
+fn state_of(physics: &PhysicsWorld, v: &VesselBody) -> BodyState {
+    let b = &physics.bodies[v.body];
+    let pose = b.position();
+    BodyState {
+        position: pose.translation.as_dvec3(),
+        orientation: DQuat::from_xyzw(
+            pose.rotation.x as f64,
+            pose.rotation.y as f64,
+            pose.rotation.z as f64,
+            pose.rotation.w as f64,
+        )
+        .normalize(),
+        linear_velocity: b.linvel().as_dvec3(),
+        angular_velocity: b.angvel().as_dvec3(),
+    }
+}
+
+/// The sensors' view of `vessels` and the static colliders `obstacles` and `walls`,
+/// borrowing only the rapier sets (the vessels' data is copied in), so that the vessels
+/// can be updated while it lives.
+fn scene_of<'a>(
+    physics: &'a PhysicsWorld,
+    vessels: &[VesselBody],
+    obstacles: &[ColliderHandle],
+    walls: &[ColliderHandle],
+) -> SensorScene<'a> {
+    let colliders = &physics.colliders;
+    let obstacles = obstacles
+        .iter()
+        .chain(walls)
+        .map(|&h| {
+            let c = &colliders[h];
+            Obstacle::new(c.shape(), *c.position())
+        })
+        .collect();
+    let vessels = vessels
+        .iter()
+        .map(|v| {
+            let c = &colliders[v.collider];
+            let s = state_of(physics, v);
+            let forward = s.orientation * DVec3::X;
+            VesselTarget {
+                shape: c.shape(),
+                pose: *c.position(),
+                position: s.position + s.orientation * v.vessel.cog,
+                velocity: s.linear_velocity,
+                heading: forward.y.atan2(forward.x),
+                radius: v.radius,
+            }
+        })
+        .collect();
+    SensorScene::new(obstacles, vessels)
 }
 
 /// One vessel's share of a step: hull wrench, controller, thrusters. Returns the total
