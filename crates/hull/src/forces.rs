@@ -2,7 +2,7 @@
 //! wind-driven current, and aerodynamic drag, summed into one wrench about the centre of
 //! gravity.
 
-use aeolus_ocean::{SurfaceSample, WaterSurface};
+use aeolus_ocean::{SurfacePoint, WaterSurface};
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
@@ -208,7 +208,7 @@ pub struct HullWrench {
 pub struct HullForces {
     world: Vec<DVec3>,
     horizontal: Vec<[f64; 2]>,
-    water: Vec<SurfaceSample>,
+    water: Vec<SurfacePoint>,
 }
 
 impl HullForces {
@@ -241,7 +241,7 @@ impl HullForces {
         self.horizontal.clear();
         self.horizontal
             .extend(self.world.iter().map(|p| [p.x, p.y]));
-        water.samples(&self.horizontal, &mut self.water);
+        water.surface_points(&self.horizontal, &mut self.water);
 
         let g_world = state.position + state.orientation * cog;
         let rho = params.water_density;
@@ -297,15 +297,22 @@ impl HullForces {
                 points[2].z - self.water[idx[2]].elevation,
             ];
             let cross = (points[1] - points[0]).cross(points[2] - points[0]);
+            let wet = [depths[0] <= 0.0, depths[1] <= 0.0, depths[2] <= 0.0];
+            if !(wet[0] || wet[1] || wet[2]) {
+                // Wholly above the water (the common case): the aerodynamic force needs only
+                // the area vector A·n = (b − a) × (c − a)/2, no normalisation.
+                let piece = DepthTriangle { points, depths };
+                flow.dry(&mut out, &piece, cross * 0.5);
+                continue;
+            }
             let twice_area = cross.length();
             if twice_area == 0.0 {
                 continue;
             }
             let n = cross * twice_area.recip();
-            let wet = [depths[0] <= 0.0, depths[1] <= 0.0, depths[2] <= 0.0];
-            // The common cases, a triangle wholly under or above the water, need no clipping:
-            // their area and normal are the parent's, and the water velocity at the centroid
-            // is the mean of the corners'.
+            // Wholly under the water, the other common case, needs no clipping either: its
+            // area and normal are the parent's, and the water velocity at the centroid is the
+            // mean of the corners'.
             if wet[0] && wet[1] && wet[2] {
                 let velocity = (DVec3::from_array(self.water[idx[0]].velocity)
                     + DVec3::from_array(self.water[idx[1]].velocity)
@@ -313,9 +320,6 @@ impl HullForces {
                     * (1.0 / 3.0);
                 let piece = DepthTriangle { points, depths };
                 flow.wet(&mut out, &piece, 0.5 * twice_area, n, velocity);
-            } else if !(wet[0] || wet[1] || wet[2]) {
-                let piece = DepthTriangle { points, depths };
-                flow.dry(&mut out, &piece, 0.5 * twice_area, n);
             } else {
                 let clipped = clip(&DepthTriangle { points, depths });
                 for piece in clipped.wet() {
@@ -323,7 +327,7 @@ impl HullForces {
                     flow.wet(&mut out, piece, piece.area(), n, velocity);
                 }
                 for piece in clipped.dry() {
-                    flow.dry(&mut out, piece, piece.area(), n);
+                    flow.dry(&mut out, piece, n * piece.area());
                 }
             }
         }
@@ -417,40 +421,29 @@ impl Flow<'_> {
         }
     }
 
-    /// Adds the aerodynamic force on an emerged piece of area `area` and normal `n`.
+    /// Adds the aerodynamic force on an emerged piece of area vector `area` (its area A
+    /// times its outward normal n).
     #[inline(always)]
-    fn dry(&self, out: &mut HullWrench, piece: &DepthTriangle, area: f64, n: DVec3) {
+    fn dry(&self, out: &mut HullWrench, piece: &DepthTriangle, area: DVec3) {
         let params = self.params;
         let c = piece.centroid();
         let r = c - self.g_world;
         let f_a = match params.aero {
             AeroForm::ApparentWind => {
+                // ½·ρ·C·A·max(0, −n·V̂a)·|Va|²·V̂a, written ½·ρ·C·max(0, −A·n·Va)·Va: the
+                // same force without a square root or a division.
                 let point_v = self.linear_velocity + self.angular_velocity.cross(r);
                 let va = self.wind - point_v;
-                let va_len = va.length();
-                if va_len > 0.0 {
-                    let va_hat = va / va_len;
-                    let facing = (-n.dot(va_hat)).max(0.0);
-                    va_hat
-                        * (0.5
-                            * params.air_density
-                            * params.air_drag_coefficient
-                            * area
-                            * facing
-                            * va_len
-                            * va_len)
-                } else {
-                    DVec3::ZERO
-                }
+                let facing = (-area.dot(va)).max(0.0);
+                va * (0.5 * params.air_density * params.air_drag_coefficient * facing)
             }
             AeroForm::Paper => {
                 self.wind_unit
                     * (-0.5
                         * params.air_density
-                        * area
                         * self.wind_speed
                         * self.wind_speed
-                        * n.dot(self.wind_unit))
+                        * area.dot(self.wind_unit))
             }
         };
         out.aero += Wrench {
@@ -463,7 +456,7 @@ impl Flow<'_> {
 /// The water velocity at a piece's centroid, interpolated linearly from the parent
 /// triangle's corner samples (barycentric coordinates of the centroid in the parent).
 fn interpolate_velocity(
-    water: &[SurfaceSample],
+    water: &[SurfacePoint],
     idx: [usize; 3],
     piece: &DepthTriangle,
     parent: &[DVec3; 3],

@@ -1,6 +1,6 @@
 //! The surface a little after the fields' time, without another synthesis.
 
-use crate::{OceanField, SurfaceSample, WaterSurface};
+use crate::{OceanField, SurfacePoint, SurfaceSample, WaterSurface};
 
 /// The surface of an [`OceanField`] extrapolated `lead` seconds past its time: what a
 /// simulator queries between two spectral syntheses (see
@@ -32,6 +32,10 @@ impl WaterSurface for Ahead<'_> {
 
     fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
         self.field.samples_ahead(points, self.lead, out);
+    }
+
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        self.field.surface_points_ahead(points, self.lead, out);
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {

@@ -67,6 +67,7 @@ pub use params::{Backend, OceanParams, SpectrumKind};
 pub use spectrum::Spectrum;
 pub use spreading::Spreading;
 pub use surface::{
-    FlatWater, INVERSION_TOLERANCE, MAX_INVERSION_ITERATIONS, SurfaceSample, WaterSurface,
+    FlatWater, INVERSION_TOLERANCE, MAX_INVERSION_ITERATIONS, SurfacePoint, SurfaceSample,
+    WaterSurface,
 };
 pub use synthesis::{CpuSynthesis, sin_cos_f32};

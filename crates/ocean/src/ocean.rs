@@ -1,8 +1,8 @@
 //! A ready-to-use ocean: spectrum, engine and field bundled, with `pub` access to each.
 
 use crate::{
-    Backend, CpuSynthesis, OceanError, OceanField, OceanParams, OceanSpectrum, SurfaceSample,
-    WaterSurface,
+    Backend, CpuSynthesis, OceanError, OceanField, OceanParams, OceanSpectrum, SurfacePoint,
+    SurfaceSample, WaterSurface,
 };
 
 /// The synthesis engine of an [`Ocean`]: rustfft on the CPU, or wgpu compute.
@@ -167,5 +167,11 @@ impl WaterSurface for Ocean {
         self.field
             .ahead(self.now - self.field.time)
             .samples(points, out);
+    }
+
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        self.field
+            .ahead(self.now - self.field.time)
+            .surface_points(points, out);
     }
 }

@@ -21,6 +21,25 @@ pub struct SurfaceSample {
     pub jacobian: f64,
 }
 
+/// The water at one horizontal world point as hull forces need it: a [`SurfaceSample`]
+/// without the normal and the Jacobian, which cost a square root and three divisions.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SurfacePoint {
+    /// Surface elevation z above the still-water level, m.
+    pub elevation: f64,
+    /// Velocity of the water particle at the surface (world frame), m/s.
+    pub velocity: [f64; 3],
+}
+
+impl From<SurfaceSample> for SurfacePoint {
+    fn from(s: SurfaceSample) -> Self {
+        Self {
+            elevation: s.elevation,
+            velocity: s.velocity,
+        }
+    }
+}
+
 /// A queryable water surface, in the world frame (x east, y north, z up).
 ///
 /// One required method, [`WaterSurface::sample`]; the others have default implementations
@@ -46,6 +65,17 @@ pub trait WaterSurface {
         out.clear();
         out.extend(points.iter().map(|p| self.sample(p[0], p[1])));
     }
+
+    /// Elevation and particle velocity at many points, equal to those of
+    /// [`WaterSurface::samples`]; `out` is cleared and receives one value per point.
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        out.clear();
+        out.extend(
+            points
+                .iter()
+                .map(|p| SurfacePoint::from(self.sample(p[0], p[1]))),
+        );
+    }
 }
 
 /// Flat, still or uniformly flowing water at a fixed level: for calm-water tests and
@@ -70,6 +100,17 @@ impl WaterSurface for FlatWater {
 
     fn elevation(&self, _x: f64, _y: f64) -> f64 {
         self.level
+    }
+
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        out.clear();
+        out.resize(
+            points.len(),
+            SurfacePoint {
+                elevation: self.level,
+                velocity: self.velocity,
+            },
+        );
     }
 }
 
@@ -113,10 +154,11 @@ impl Stencil {
         bottom + (top - bottom) * self.ty
     }
 
-    /// Adds the bilinear value of every lane of `nodes` to `value`, and its exact
-    /// derivatives along x and y (per metre) to `ddx` and `ddy`.
+    /// Adds the bilinear value of every lane of `nodes` to `value`, and the exact gradients
+    /// of the bilinear displacement and height (per metre) to `grad` (see [`Gradient`]):
+    /// what a Newton step of the inversion needs besides the fields.
     #[inline(always)]
-    fn accumulate(&self, nodes: &[QueryNode], value: &mut Lanes, ddx: &mut Lanes, ddy: &mut Lanes) {
+    fn accumulate(&self, nodes: &[QueryNode], value: &mut Lanes, grad: &mut Gradient) {
         // Indexed, not `array::map`, whose closure was left out of line.
         let [i, j, k, l] = self.corners;
         let (a, b, c, d) = (&nodes[i].0, &nodes[j].0, &nodes[k].0, &nodes[l].0);
@@ -125,11 +167,24 @@ impl Stencil {
             let bottom = a[k] + (b[k] - a[k]) * tx;
             let top = c[k] + (d[k] - c[k]) * tx;
             value[k] += bottom + (top - bottom) * ty;
-            ddx[k] += ((b[k] - a[k]) + ((d[k] - c[k]) - (b[k] - a[k])) * ty) * s;
-            ddy[k] += (top - bottom) * s;
+        }
+        for (g, m) in [LANE_DISPLACEMENT, LANE_DISPLACEMENT + 1, LANE_HEIGHT]
+            .into_iter()
+            .enumerate()
+        {
+            let (gx, gy) = (2 * g, 2 * g + 1);
+            let (bottom, top) = (b[m] - a[m], d[m] - c[m]);
+            grad[gx] += (bottom + (top - bottom) * ty) * s;
+            let lower = a[m] + bottom * tx;
+            let upper = c[m] + top * tx;
+            grad[gy] += (upper - lower) * s;
         }
     }
 }
+
+/// Gradients of the bilinear fields along x0 and y0, per metre: ∂(λD_x)/∂x0, ∂(λD_x)/∂y0,
+/// ∂(λD_y)/∂x0, ∂(λD_y)/∂y0 (the Jacobian of the displacement, row-major), ∂h/∂x0, ∂h/∂y0.
+type Gradient = [f32; 6];
 
 /// Number of lanes of a [`QueryNode`].
 const LANES: usize = 12;
@@ -150,33 +205,22 @@ fn floor_i64(x: f64) -> i64 {
 /// (J > 0): two or three steps reach [`INVERSION_TOLERANCE`] on any sea that does not break.
 pub const MAX_INVERSION_ITERATIONS: usize = 8;
 
-/// Step below which the displacement inversion stops, m. The fields are then moved by
-/// this last step to first order, so the error left is second order in it (below 1e-6 m
-/// on the default sea).
-pub const INVERSION_TOLERANCE: f64 = 1e-3;
-
-/// Every field summed over the cascades at one undisplaced point x0 (lanes of
-/// [`QueryNode`]), with its derivatives along x0 and y0.
-#[derive(Clone, Copy, Debug)]
-struct Local {
-    value: Lanes,
-    ddx: Lanes,
-    ddy: Lanes,
-}
+/// Step below which the displacement inversion stops, m. Newton's method converges
+/// quadratically, so the origin after that step is off by about the square of it times the
+/// curvature of the map: below 1.2e-4 m on a steep 12 m/s sea (`surface_queries.rs`),
+/// which moves the elevation by less than 0.1 mm.
+pub const INVERSION_TOLERANCE: f64 = 1e-2;
 
 impl OceanField {
-    /// Every field and its gradient at the undisplaced point x0: one stencil per cascade.
+    /// Every field summed over the cascades at the undisplaced point x0, and the gradients
+    /// of the displacement and height: one stencil per cascade.
     #[inline]
-    fn local_at(&self, x0: f64, y0: f64) -> Local {
-        let mut l = Local {
-            value: [0.0; LANES],
-            ddx: [0.0; LANES],
-            ddy: [0.0; LANES],
-        };
+    fn read(&self, x0: [f64; 2]) -> (Lanes, Gradient) {
+        let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
         for c in &self.cascades {
-            Stencil::new(c, x0, y0).accumulate(&c.nodes, &mut l.value, &mut l.ddx, &mut l.ddy);
+            Stencil::new(c, x0[0], x0[1]).accumulate(&c.nodes, &mut value, &mut grad);
         }
-        l
+        (value, grad)
     }
 
     /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
@@ -196,45 +240,66 @@ impl OceanField {
         self.invert(x, y).0
     }
 
-    /// The Lagrangian origin x0 of (x, y) and every field there. Each Newton step reads all
-    /// the fields (they share the corners' cache lines), so the fields at the converged x0
-    /// come from the last iterate's values and gradients, moved by the last step (below
-    /// [`INVERSION_TOLERANCE`]) to first order: no further read.
+    /// The Lagrangian origin x0 of (x, y) and every field there.
     fn invert(&self, x: f64, y: f64) -> ([f64; 2], Lanes) {
-        self.invert_from(x, y, [x, y])
+        self.invert_from([x, y], [x, y])
     }
 
-    /// [`OceanField::invert`] from the first guess `x0`.
-    fn invert_from(&self, x: f64, y: f64, mut x0: [f64; 2]) -> ([f64; 2], Lanes) {
-        let (dx, dy) = (LANE_DISPLACEMENT, LANE_DISPLACEMENT + 1);
+    /// [`OceanField::invert`] of the world point `p` from the first guess `x0`.
+    ///
+    /// Each Newton step reads every field at its iterate (they share the corners' cache
+    /// lines). Once the step falls below [`INVERSION_TOLERANCE`] the fields of that last
+    /// read are kept, the elevation moved by the step along its gradient, h + ∇h·Δ: with a
+    /// warm start that is one read per point. The error left is second order in the step
+    /// for the elevation (below 0.1 mm) and first order for the other fields (their
+    /// gradient times at most 1 cm: millimetres per second of particle velocity).
+    #[inline]
+    fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Lanes) {
         for iteration in 0..MAX_INVERSION_ITERATIONS {
-            let l = self.local_at(x0[0], x0[1]);
-            let d = [l.value[dx] as f64, l.value[dy] as f64];
-            // Residual r = x0 + D − p; solve (I + ∇D)·Δ = −r.
-            let r = [x0[0] + d[0] - x, x0[1] + d[1] - y];
-            let (a, b) = (1.0 + l.ddx[dx] as f64, l.ddy[dx] as f64);
-            let (c, e) = (l.ddx[dy] as f64, 1.0 + l.ddy[dy] as f64);
-            let det = a * e - b * c;
-            let step = if det > 0.05 {
-                [-(e * r[0] - b * r[1]) / det, -(a * r[1] - c * r[0]) / det]
-            } else {
-                // Folded or nearly folded surface: fall back to the fixed-point step.
-                [-r[0], -r[1]]
-            };
+            let (mut fields, grad) = self.read(x0);
+            let step = newton_step(p, x0, &fields, &grad);
             x0 = [x0[0] + step[0], x0[1] + step[1]];
-            let converged =
-                step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE;
-            if converged || iteration + 1 == MAX_INVERSION_ITERATIONS {
-                let (sx, sy) = (step[0] as f32, step[1] as f32);
-                let mut fields = l.value;
-                for ((f, gx), gy) in fields.iter_mut().zip(&l.ddx).zip(&l.ddy) {
-                    *f += gx * sx + gy * sy;
-                }
+            if converged(step) || iteration + 1 == MAX_INVERSION_ITERATIONS {
+                settle(&mut fields, &grad, step);
                 return (x0, fields);
             }
         }
         unreachable!("the last iteration returns")
     }
+}
+
+/// The Newton step Δ toward the origin of the world point `p` from the iterate `x0`, with
+/// the fields and the displacement Jacobian read there: (I + ∇D)·Δ = −(x0 + D − p).
+#[inline(always)]
+fn newton_step(p: [f64; 2], x0: [f64; 2], fields: &Lanes, grad: &Gradient) -> [f64; 2] {
+    let d = [
+        f64::from(fields[LANE_DISPLACEMENT]),
+        f64::from(fields[LANE_DISPLACEMENT + 1]),
+    ];
+    let r = [x0[0] + d[0] - p[0], x0[1] + d[1] - p[1]];
+    let (a, b) = (1.0 + f64::from(grad[0]), f64::from(grad[1]));
+    let (c, e) = (f64::from(grad[2]), 1.0 + f64::from(grad[3]));
+    let det = a * e - b * c;
+    if det > 0.05 {
+        [-(e * r[0] - b * r[1]) / det, -(a * r[1] - c * r[0]) / det]
+    } else {
+        // Folded or nearly folded surface: fall back to the fixed-point step.
+        [-r[0], -r[1]]
+    }
+}
+
+/// Whether a Newton step is below [`INVERSION_TOLERANCE`].
+#[inline(always)]
+fn converged(step: [f64; 2]) -> bool {
+    step[0] * step[0] + step[1] * step[1] < INVERSION_TOLERANCE * INVERSION_TOLERANCE
+}
+
+/// Moves the elevation of fields read one last `step` short of the origin to the origin,
+/// along the gradient of the bilinear height: h + ∂h/∂x0·Δx + ∂h/∂y0·Δy, which is the
+/// bilinear height at the origin but for the cross term (∂²h/∂x0∂y0·Δx·Δy, below 0.1 mm).
+#[inline(always)]
+fn settle(fields: &mut Lanes, grad: &Gradient, step: [f64; 2]) {
+    fields[LANE_HEIGHT] += grad[4] * step[0] as f32 + grad[5] * step[1] as f32;
 }
 
 impl WaterSurface for OceanField {
@@ -244,6 +309,10 @@ impl WaterSurface for OceanField {
 
     fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
         self.samples_ahead(points, 0.0, out);
+    }
+
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        self.surface_points_ahead(points, 0.0, out);
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
@@ -258,43 +327,129 @@ impl OceanField {
         surface_sample(self.invert(x, y).1, lead)
     }
 
-    /// [`OceanField::sample_ahead`] at many points. Each inversion starts from the previous
-    /// point's displacement: the points of a hull come in mesh order, neighbours a fraction
-    /// of a wavelength apart, so the guess is already close and Newton's method saves about
-    /// one step. The result is the same to within [`INVERSION_TOLERANCE`] (to second order).
+    /// [`OceanField::sample_ahead`] at many points (see [`OceanField::query_batch`]).
     pub(crate) fn samples_ahead(
         &self,
         points: &[[f64; 2]],
         lead: f64,
         out: &mut Vec<SurfaceSample>,
     ) {
+        self.query_batch(points, out, |fields| surface_sample(fields, lead));
+    }
+
+    /// [`OceanField::samples_ahead`] without normals and Jacobians.
+    pub(crate) fn surface_points_ahead(
+        &self,
+        points: &[[f64; 2]],
+        lead: f64,
+        out: &mut Vec<SurfacePoint>,
+    ) {
+        self.query_batch(points, out, |fields| {
+            let f = widen(fields);
+            SurfacePoint {
+                elevation: elevation_ahead(&f, lead),
+                velocity: [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]],
+            }
+        });
+    }
+
+    /// Inverts the displacement at every point of `points` and pushes `sample` of the
+    /// fields there onto `out` (cleared first). Each inversion starts from the displacement
+    /// of the point [`BATCH`] places before: the points of a hull come in mesh order,
+    /// neighbours a fraction of a wavelength apart, so the guess is already close and
+    /// Newton's method saves about one step. The result is the same to within
+    /// [`INVERSION_TOLERANCE`] (to second order) whatever the guess.
+    #[inline]
+    fn query_batch<T>(&self, points: &[[f64; 2]], out: &mut Vec<T>, sample: impl Fn(Lanes) -> T) {
         out.clear();
         out.reserve(points.len());
-        let mut shift = [0.0f64; 2];
-        for &[x, y] in points {
-            let (x0, fields) = self.invert_from(x, y, [x + shift[0], y + shift[1]]);
+        let mut shifts = [[0.0f64; 2]; BATCH];
+        let mut chunks = points.chunks_exact(BATCH);
+        for chunk in &mut chunks {
+            let chunk: &[[f64; 2]; BATCH] = chunk.try_into().expect("chunks_exact");
+            for fields in self.invert_batch(chunk, &mut shifts) {
+                out.push(sample(fields));
+            }
+        }
+        let mut shift = shifts[BATCH - 1];
+        for &[x, y] in chunks.remainder() {
+            let (x0, fields) = self.invert_from([x, y], [x + shift[0], y + shift[1]]);
             shift = [x0[0] - x, x0[1] - y];
-            out.push(surface_sample(fields, lead));
+            out.push(sample(fields));
         }
     }
+
+    /// [`OceanField::invert_from`] on [`BATCH`] points in lockstep, each started from
+    /// `shifts` (x0 − p of an earlier, nearby point), which receive the new shifts.
+    ///
+    /// One inversion is a chain of dependent reads (each Newton step reads where the last
+    /// one pointed); chains of independent points side by side let the core overlap their
+    /// cache misses and divisions, where one chain at a time leaves it waiting.
+    #[inline]
+    fn invert_batch(
+        &self,
+        points: &[[f64; 2]; BATCH],
+        shifts: &mut [[f64; 2]; BATCH],
+    ) -> [Lanes; BATCH] {
+        let mut x0 = [[0.0f64; 2]; BATCH];
+        for j in 0..BATCH {
+            x0[j] = [points[j][0] + shifts[j][0], points[j][1] + shifts[j][1]];
+        }
+        let mut fields = [[0.0f32; LANES]; BATCH];
+        let mut active = [true; BATCH];
+        for iteration in 0..MAX_INVERSION_ITERATIONS {
+            let last = iteration + 1 == MAX_INVERSION_ITERATIONS;
+            let mut any = false;
+            for j in 0..BATCH {
+                if !active[j] {
+                    continue;
+                }
+                let (read, grad) = self.read(x0[j]);
+                let step = newton_step(points[j], x0[j], &read, &grad);
+                x0[j] = [x0[j][0] + step[0], x0[j][1] + step[1]];
+                if converged(step) || last {
+                    fields[j] = read;
+                    settle(&mut fields[j], &grad, step);
+                    active[j] = false;
+                } else {
+                    any = true;
+                }
+            }
+            if !any {
+                break;
+            }
+        }
+        for j in 0..BATCH {
+            shifts[j] = [x0[j][0] - points[j][0], x0[j][1] - points[j][1]];
+        }
+        fields
+    }
+}
+
+/// Points inverted side by side in [`OceanField::invert_batch`].
+const BATCH: usize = 8;
+
+/// The lanes in f64.
+#[inline(always)]
+fn widen(fields: Lanes) -> [f64; LANES] {
+    let mut f = [0.0f64; LANES];
+    for (f, &v) in f.iter_mut().zip(&fields) {
+        *f = f64::from(v);
+    }
+    f
 }
 
 /// The surface sample from every field at the Lagrangian origin, the elevation extrapolated
 /// `lead` seconds ahead.
 #[inline]
 fn surface_sample(fields: Lanes, lead: f64) -> SurfaceSample {
-    let mut f = [0.0f64; LANES];
-    for (f, &v) in f.iter_mut().zip(&fields) {
-        *f = f64::from(v);
-    }
-    let (h, dxy) = (f[LANE_HEIGHT], f[LANE_SHEAR]);
-    let (hx, hy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1]);
+    let f = widen(fields);
+    let (hx, hy, dxy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1], f[LANE_SHEAR]);
     let (dxx, dyy) = (f[LANE_STRETCH], f[LANE_STRETCH + 1]);
-    let velocity = [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]];
     // The surface is P(x0) = (x0 + λD(x0), h(x0)); its normal is ∂P/∂x0 × ∂P/∂y0 with
     // tangents (1 + D_xx, D_xy, h_x) and (D_xy, 1 + D_yy, h_y). The vertical component
     // of that product is the Jacobian.
-    let jacobian = (1.0 + dxx) * (1.0 + dyy) - dxy * dxy;
+    let jacobian = jacobian(&f);
     let normal = [
         dxy * hy - hx * (1.0 + dyy),
         dxy * hx - hy * (1.0 + dxx),
@@ -308,30 +463,46 @@ fn surface_sample(fields: Lanes, lead: f64) -> SurfaceSample {
     } else {
         [0.0, 0.0, 1.0]
     };
-    // Each surface particle moves on at its velocity V for `lead` seconds:
-    // P(x0, t + τ) = P(x0, t) + τ·V(x0). The particle that arrives over the query point
-    // started at x0 + δ with (I + ∇D)·δ = −τ·v_h, so the elevation there is
-    // h + τ·(v_z − ∇h·(I + ∇D)⁻¹·v_h) to first order in τ — the kinematic free-surface
-    // condition ∂η/∂t = v_z − v_h·∇η in Lagrangian coordinates. Where the surface
-    // nearly folds (J → 0) the inverse is unbounded; there the shift is v_h itself.
-    let elevation = if lead == 0.0 {
-        h
-    } else {
-        let [vx, vy, vz] = velocity;
-        let (wx, wy) = if jacobian > 0.1 {
-            (
-                ((1.0 + dyy) * vx - dxy * vy) / jacobian,
-                ((1.0 + dxx) * vy - dxy * vx) / jacobian,
-            )
-        } else {
-            (vx, vy)
-        };
-        h + lead * (vz - wx * hx - wy * hy)
-    };
     SurfaceSample {
-        elevation,
+        elevation: elevation_ahead(&f, lead),
         normal,
-        velocity,
+        velocity: [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]],
         jacobian,
     }
+}
+
+/// The Jacobian of the horizontal map x0 ↦ x0 + λD(x0) from the lanes.
+#[inline(always)]
+fn jacobian(f: &[f64; LANES]) -> f64 {
+    let dxy = f[LANE_SHEAR];
+    (1.0 + f[LANE_STRETCH]) * (1.0 + f[LANE_STRETCH + 1]) - dxy * dxy
+}
+
+/// The elevation from the lanes at the Lagrangian origin, extrapolated `lead` seconds ahead.
+///
+/// Each surface particle moves on at its velocity V for `lead` seconds:
+/// P(x0, t + τ) = P(x0, t) + τ·V(x0). The particle that arrives over the query point
+/// started at x0 + δ with (I + ∇D)·δ = −τ·v_h, so the elevation there is
+/// h + τ·(v_z − ∇h·(I + ∇D)⁻¹·v_h) to first order in τ — the kinematic free-surface
+/// condition ∂η/∂t = v_z − v_h·∇η in Lagrangian coordinates. Where the surface
+/// nearly folds (J → 0) the inverse is unbounded; there the shift is v_h itself.
+#[inline(always)]
+fn elevation_ahead(f: &[f64; LANES], lead: f64) -> f64 {
+    let h = f[LANE_HEIGHT];
+    if lead == 0.0 {
+        return h;
+    }
+    let (hx, hy, dxy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1], f[LANE_SHEAR]);
+    let (dxx, dyy) = (f[LANE_STRETCH], f[LANE_STRETCH + 1]);
+    let [vx, vy, vz] = [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]];
+    let jacobian = jacobian(f);
+    let (wx, wy) = if jacobian > 0.1 {
+        (
+            ((1.0 + dyy) * vx - dxy * vy) / jacobian,
+            ((1.0 + dxx) * vy - dxy * vx) / jacobian,
+        )
+    } else {
+        (vx, vy)
+    };
+    h + lead * (vz - wx * hx - wy * hy)
 }

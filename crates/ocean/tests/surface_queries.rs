@@ -1,6 +1,8 @@
 //! `WaterSurface` queries of the synthesised ocean: displacement inversion, normals, batches.
 
-use aeolus_ocean::{FlatWater, Ocean, OceanParams, SpectrumKind, WaterSurface};
+use aeolus_ocean::{
+    FlatWater, INVERSION_TOLERANCE, Ocean, OceanParams, SpectrumKind, SurfacePoint, WaterSurface,
+};
 
 fn steep_sea() -> Ocean {
     let mut ocean = Ocean::new(&OceanParams {
@@ -36,7 +38,12 @@ fn the_displacement_inversion_lands_on_the_query_point() {
         let d = ocean.field.displacement_at(x0, y0);
         worst = worst.max((x0 + d[0] - p[0]).hypot(y0 + d[1] - p[1]));
     }
-    assert!(worst < 1e-3, "worst landing error {worst} m");
+    // The last Newton step is below the tolerance and convergence is quadratic, so the
+    // origin lands far closer than the tolerance itself.
+    assert!(
+        worst < 0.05 * INVERSION_TOLERANCE,
+        "worst landing error {worst} m"
+    );
 }
 
 #[test]
@@ -108,20 +115,51 @@ fn batched_queries_equal_single_queries() {
     let pts = points();
     let mut heights = Vec::new();
     let mut samples = Vec::new();
+    let mut lean = Vec::new();
     ocean.elevations(&pts, &mut heights);
     ocean.samples(&pts, &mut samples);
+    ocean.surface_points(&pts, &mut lean);
     assert_eq!(heights.len(), pts.len());
-    // A batch starts each inversion from its predecessor's, a single query from the point
-    // itself: both converge to the same origin, to well within the inversion tolerance.
-    for ((p, h), s) in pts.iter().zip(&heights).zip(&samples) {
+    assert_eq!(lean.len(), pts.len());
+    // A batch starts each inversion from an earlier point's, a single query from the point
+    // itself: both stop within INVERSION_TOLERANCE of the same origin. The elevation is
+    // then moved to the origin to first order (error second order in the step); the other
+    // fields are those of the last iterate, so they may differ by up to twice the
+    // tolerance times their gradient, which a finite difference bounds here.
+    let fd = 0.05;
+    let (mut worst_h, mut worst_v, mut worst_n) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut grad_v, mut grad_n) = (0.0f64, 0.0f64);
+    for (i, ((p, h), s)) in pts.iter().zip(&heights).zip(&samples).enumerate() {
         assert_eq!(*h, ocean.elevation(p[0], p[1]));
+        assert_eq!(
+            lean[i],
+            SurfacePoint::from(*s),
+            "the lean query is the sample's"
+        );
         let single = ocean.sample(p[0], p[1]);
-        assert!((s.elevation - *h).abs() < 1e-5, "{} vs {h}", s.elevation);
+        worst_h = worst_h.max((s.elevation - *h).abs());
         for k in 0..3 {
-            assert!((s.velocity[k] - single.velocity[k]).abs() < 1e-5);
-            assert!((s.normal[k] - single.normal[k]).abs() < 1e-5);
+            worst_v = worst_v.max((s.velocity[k] - single.velocity[k]).abs());
+            worst_n = worst_n.max((s.normal[k] - single.normal[k]).abs());
+        }
+        for (dx, dy) in [(fd, 0.0), (0.0, fd)] {
+            let near = ocean.sample(p[0] + dx, p[1] + dy);
+            for k in 0..3 {
+                grad_v = grad_v.max((near.velocity[k] - single.velocity[k]).abs() / fd);
+                grad_n = grad_n.max((near.normal[k] - single.normal[k]).abs() / fd);
+            }
         }
     }
+    assert!(worst_h < 1e-4, "elevations differ by {worst_h} m");
+    let bound = 2.0 * INVERSION_TOLERANCE * 1.5;
+    assert!(
+        worst_v <= bound * grad_v,
+        "velocities differ by {worst_v} m/s, gradient {grad_v} /s"
+    );
+    assert!(
+        worst_n <= bound * grad_n,
+        "normals differ by {worst_n}, gradient {grad_n} /m"
+    );
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The sea of a world: still water or the spectral ocean, with its wind.
 
 use aeolus_hull::Wind;
-use aeolus_ocean::{FlatWater, Ocean, OceanError, SurfaceSample, WaterSurface};
+use aeolus_ocean::{FlatWater, Ocean, OceanError, SurfacePoint, SurfaceSample, WaterSurface};
 
 use super::spec::SeaSpec;
 
@@ -76,6 +76,13 @@ impl WaterSurface for Sea {
         match self {
             Sea::Calm(w) => w.samples(points, out),
             Sea::Waves(o) => o.samples(points, out),
+        }
+    }
+
+    fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
+        match self {
+            Sea::Calm(w) => w.surface_points(points, out),
+            Sea::Waves(o) => o.surface_points(points, out),
         }
     }
 }
