@@ -207,9 +207,12 @@ pub const MAX_INVERSION_ITERATIONS: usize = 8;
 
 /// Step below which the displacement inversion stops, m. Newton's method converges
 /// quadratically, so the origin after that step is off by about the square of it times the
-/// curvature of the map: below 1.2e-4 m on a steep 12 m/s sea (`surface_queries.rs`),
-/// which moves the elevation by less than 0.1 mm.
-pub const INVERSION_TOLERANCE: f64 = 1e-2;
+/// curvature of the map: below 0.8 mm on a steep 12 m/s sea (`surface_queries.rs`). The
+/// elevation is moved along the step to first order, so its error is second order too
+/// (below 0.4 mm there); the particle velocity and the normal are the fields' at most
+/// 3 cm from the origin, a tenth of a hull's vertex spacing and half a cell of the finest
+/// 16 m cascade (N = 256).
+pub const INVERSION_TOLERANCE: f64 = 3e-2;
 
 impl OceanField {
     /// Every field summed over the cascades at the undisplaced point x0, and the gradients
@@ -251,13 +254,12 @@ impl OceanField {
     /// lines). Once the step falls below [`INVERSION_TOLERANCE`] the fields of that last
     /// read are kept, the elevation moved by the step along its gradient, h + ∇h·Δ: with a
     /// warm start that is one read per point. The error left is second order in the step
-    /// for the elevation (below 0.1 mm) and first order for the other fields (their
-    /// gradient times at most 1 cm: millimetres per second of particle velocity).
+    /// for the elevation and first order for the other fields (see [`INVERSION_TOLERANCE`]).
     #[inline]
     fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Lanes) {
         for iteration in 0..MAX_INVERSION_ITERATIONS {
             let (mut fields, grad) = self.read(x0);
-            let step = newton_step(p, x0, &fields, &grad);
+            let (step, _) = newton_step(p, x0, &fields, &grad);
             x0 = [x0[0] + step[0], x0[1] + step[1]];
             if converged(step) || iteration + 1 == MAX_INVERSION_ITERATIONS {
                 settle(&mut fields, &grad, step);
@@ -269,9 +271,10 @@ impl OceanField {
 }
 
 /// The Newton step Δ toward the origin of the world point `p` from the iterate `x0`, with
-/// the fields and the displacement Jacobian read there: (I + ∇D)·Δ = −(x0 + D − p).
+/// the fields and the displacement Jacobian read there: (I + ∇D)·Δ = −(x0 + D − p). Also
+/// returns the inverse (I + ∇D)⁻¹ it used (row-major), for the next point's guess.
 #[inline(always)]
-fn newton_step(p: [f64; 2], x0: [f64; 2], fields: &Lanes, grad: &Gradient) -> [f64; 2] {
+fn newton_step(p: [f64; 2], x0: [f64; 2], fields: &Lanes, grad: &Gradient) -> ([f64; 2], [f64; 4]) {
     let d = [
         f64::from(fields[LANE_DISPLACEMENT]),
         f64::from(fields[LANE_DISPLACEMENT + 1]),
@@ -280,11 +283,62 @@ fn newton_step(p: [f64; 2], x0: [f64; 2], fields: &Lanes, grad: &Gradient) -> [f
     let (a, b) = (1.0 + f64::from(grad[0]), f64::from(grad[1]));
     let (c, e) = (f64::from(grad[2]), 1.0 + f64::from(grad[3]));
     let det = a * e - b * c;
-    if det > 0.05 {
-        [-(e * r[0] - b * r[1]) / det, -(a * r[1] - c * r[0]) / det]
+    let inverse = if det > 0.05 {
+        let k = det.recip();
+        [e * k, -b * k, -c * k, a * k]
     } else {
         // Folded or nearly folded surface: fall back to the fixed-point step.
-        [-r[0], -r[1]]
+        [1.0, 0.0, 0.0, 1.0]
+    };
+    let step = [
+        -(inverse[0] * r[0] + inverse[1] * r[1]),
+        -(inverse[2] * r[0] + inverse[3] * r[1]),
+    ];
+    (step, inverse)
+}
+
+/// Where an inversion ended, to start the next point's from: the origin x0 of the world
+/// point p and the inverse Jacobian (I + ∇D)⁻¹ there. The origin of a nearby point q is
+/// x0 + (I + ∇D)⁻¹·(q − p) to second order in |q − p| — mostly within the tolerance for the
+/// neighbouring vertices of a hull, so that most of them take a single read.
+#[derive(Clone, Copy, Debug)]
+struct Guess {
+    p: [f64; 2],
+    x0: [f64; 2],
+    inverse: [f64; 4],
+}
+
+impl Guess {
+    /// The guess that q is its own origin.
+    fn new() -> Self {
+        Self {
+            p: [0.0; 2],
+            x0: [0.0; 2],
+            inverse: [1.0, 0.0, 0.0, 1.0],
+        }
+    }
+
+    /// The guess from the origin `x0` of `p` with the inverse Jacobian there. Near a fold
+    /// the inverse is large and the linear prediction unreliable over a vertex spacing:
+    /// there the guess keeps only the shift x0 − p.
+    #[inline(always)]
+    fn at(p: [f64; 2], x0: [f64; 2], inverse: [f64; 4]) -> Self {
+        let tame = inverse.iter().all(|v| v.abs() <= 2.0);
+        Self {
+            p,
+            x0,
+            inverse: if tame { inverse } else { [1.0, 0.0, 0.0, 1.0] },
+        }
+    }
+
+    /// The predicted origin of the world point q.
+    #[inline(always)]
+    fn origin(&self, q: [f64; 2]) -> [f64; 2] {
+        let dq = [q[0] - self.p[0], q[1] - self.p[1]];
+        [
+            self.x0[0] + self.inverse[0] * dq[0] + self.inverse[1] * dq[1],
+            self.x0[1] + self.inverse[2] * dq[0] + self.inverse[3] * dq[1],
+        ]
     }
 }
 
@@ -296,7 +350,8 @@ fn converged(step: [f64; 2]) -> bool {
 
 /// Moves the elevation of fields read one last `step` short of the origin to the origin,
 /// along the gradient of the bilinear height: h + ∂h/∂x0·Δx + ∂h/∂y0·Δy, which is the
-/// bilinear height at the origin but for the cross term (∂²h/∂x0∂y0·Δx·Δy, below 0.1 mm).
+/// bilinear height at the origin but for the cross term ∂²h/∂x0∂y0·Δx·Δy and a change of
+/// cell (second order in the step).
 #[inline(always)]
 fn settle(fields: &mut Lanes, grad: &Gradient, step: [f64; 2]) {
     fields[LANE_HEIGHT] += grad[4] * step[0] as f32 + grad[5] * step[1] as f32;
@@ -353,34 +408,40 @@ impl OceanField {
         });
     }
 
-    /// Inverts the displacement at every point of `points` and pushes `sample` of the
-    /// fields there onto `out` (cleared first). Each inversion starts from the displacement
-    /// of the point [`BATCH`] places before: the points of a hull come in mesh order,
-    /// neighbours a fraction of a wavelength apart, so the guess is already close and
-    /// Newton's method saves about one step. The result is the same to within
-    /// [`INVERSION_TOLERANCE`] (to second order) whatever the guess.
+    /// Inverts the displacement at every point of `points` and writes `sample` of the
+    /// fields there into `out` (resized to match).
+    ///
+    /// The points are cut into [`BATCH`] runs that are inverted side by side, each point
+    /// started from its predecessor's origin in its run, moved to first order (see
+    /// [`Guess`]): the points of a hull come in mesh order, neighbours a fraction of a
+    /// wavelength apart, so the guess is close and Newton's method saves a step or two.
+    /// The result is the same to within [`INVERSION_TOLERANCE`] whatever the guess.
     #[inline]
-    fn query_batch<T>(&self, points: &[[f64; 2]], out: &mut Vec<T>, sample: impl Fn(Lanes) -> T) {
+    fn query_batch<T: Copy + Default>(
+        &self,
+        points: &[[f64; 2]],
+        out: &mut Vec<T>,
+        sample: impl Fn(Lanes) -> T,
+    ) {
         out.clear();
-        out.reserve(points.len());
-        let mut shifts = [[0.0f64; 2]; BATCH];
-        let mut chunks = points.chunks_exact(BATCH);
-        for chunk in &mut chunks {
-            let chunk: &[[f64; 2]; BATCH] = chunk.try_into().expect("chunks_exact");
-            for fields in self.invert_batch(chunk, &mut shifts) {
-                out.push(sample(fields));
+        out.resize(points.len(), T::default());
+        let run = points.len().div_ceil(BATCH);
+        let mut guesses = [Guess::new(); BATCH];
+        for r in 0..run {
+            // Lane j takes point j·run + r; lanes past the end repeat the last point.
+            let index = |j: usize| (j * run + r).min(points.len() - 1);
+            let batch: [[f64; 2]; BATCH] = std::array::from_fn(|j| points[index(j)]);
+            let fields = self.invert_batch(&batch, &mut guesses);
+            for (j, f) in fields.into_iter().enumerate() {
+                if j * run + r < points.len() {
+                    out[j * run + r] = sample(f);
+                }
             }
-        }
-        let mut shift = shifts[BATCH - 1];
-        for &[x, y] in chunks.remainder() {
-            let (x0, fields) = self.invert_from([x, y], [x + shift[0], y + shift[1]]);
-            shift = [x0[0] - x, x0[1] - y];
-            out.push(sample(fields));
         }
     }
 
-    /// [`OceanField::invert_from`] on [`BATCH`] points in lockstep, each started from
-    /// `shifts` (x0 − p of an earlier, nearby point), which receive the new shifts.
+    /// [`OceanField::invert_from`] on [`BATCH`] points in lockstep, each started from the
+    /// [`Guess`] of an earlier, nearby point, which receive the new guesses.
     ///
     /// One inversion is a chain of dependent reads (each Newton step reads where the last
     /// one pointed); chains of independent points side by side let the core overlap their
@@ -389,11 +450,11 @@ impl OceanField {
     fn invert_batch(
         &self,
         points: &[[f64; 2]; BATCH],
-        shifts: &mut [[f64; 2]; BATCH],
+        guesses: &mut [Guess; BATCH],
     ) -> [Lanes; BATCH] {
         let mut x0 = [[0.0f64; 2]; BATCH];
         for j in 0..BATCH {
-            x0[j] = [points[j][0] + shifts[j][0], points[j][1] + shifts[j][1]];
+            x0[j] = guesses[j].origin(points[j]);
         }
         let mut fields = [[0.0f32; LANES]; BATCH];
         let mut active = [true; BATCH];
@@ -405,12 +466,13 @@ impl OceanField {
                     continue;
                 }
                 let (read, grad) = self.read(x0[j]);
-                let step = newton_step(points[j], x0[j], &read, &grad);
+                let (step, inverse) = newton_step(points[j], x0[j], &read, &grad);
                 x0[j] = [x0[j][0] + step[0], x0[j][1] + step[1]];
                 if converged(step) || last {
                     fields[j] = read;
                     settle(&mut fields[j], &grad, step);
                     active[j] = false;
+                    guesses[j] = Guess::at(points[j], x0[j], inverse);
                 } else {
                     any = true;
                 }
@@ -418,9 +480,6 @@ impl OceanField {
             if !any {
                 break;
             }
-        }
-        for j in 0..BATCH {
-            shifts[j] = [x0[j][0] - points[j][0], x0[j][1] - points[j][1]];
         }
         fields
     }

@@ -43,14 +43,21 @@ pub fn sin_cos_f32(x: f64) -> (f32, f32) {
     )
 }
 
-/// Scratch of one cascade: the evolved spectra, one packed block and rustfft's scratch.
+/// Scratch of one cascade: the evolved spectra, and the buffers of each packed pair.
 #[derive(Clone)]
 struct CascadeScratch {
     /// h̃(k, t) on the stored rows (`rows × n`, zero in the unstored columns).
     height: Vec<Complex32>,
     /// ∂h̃/∂t on the stored rows (empty without velocity).
     rate: Vec<Complex32>,
-    /// One packed spectrum, `rows × n`; the row FFT works in place on it.
+    /// One per [`FieldPair`], so that the pairs of a cascade transform in parallel.
+    pairs: Vec<PairScratch>,
+}
+
+/// Scratch of one packed pair's inverse FFT.
+#[derive(Clone)]
+struct PairScratch {
+    /// The packed spectrum, `rows × n`; the row FFT works in place on it.
     block: Vec<Complex32>,
     /// Its `n × rows` transpose.
     transposed: Vec<Complex32>,
@@ -61,7 +68,7 @@ struct CascadeScratch {
 impl std::fmt::Debug for CascadeScratch {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("CascadeScratch")
-            .field("block_len", &self.block.len())
+            .field("pairs", &self.pairs.len())
             .finish()
     }
 }
@@ -75,7 +82,8 @@ pub struct CpuSynthesis {
     n: usize,
     fft: Arc<dyn Fft<f32>>,
     scratch: Vec<CascadeScratch>,
-    /// Run cascades in parallel on the current rayon pool. Default false.
+    /// Run cascades, and the pairs of each, in parallel on the current rayon pool.
+    /// Default false.
     pub parallel: bool,
 }
 
@@ -95,16 +103,20 @@ impl CpuSynthesis {
         let n = spectrum.params.grid;
         let fft = FftPlanner::<f32>::new().plan_fft_inverse(n);
         let len = (n / 2 + 1) * n;
+        let pair = PairScratch {
+            block: vec![Complex32::ZERO; len],
+            transposed: vec![Complex32::ZERO; len],
+            fft: vec![Complex32::ZERO; fft.get_inplace_scratch_len()],
+        };
+        let velocity = spectrum.params.particle_velocity;
         let scratch = CascadeScratch {
             height: vec![Complex32::ZERO; len],
-            rate: if spectrum.params.particle_velocity {
+            rate: if velocity {
                 vec![Complex32::ZERO; len]
             } else {
                 Vec::new()
             },
-            block: vec![Complex32::ZERO; len],
-            transposed: vec![Complex32::ZERO; len],
-            fft: vec![Complex32::ZERO; fft.get_inplace_scratch_len()],
+            pairs: vec![pair; if velocity { 6 } else { 4 }],
         };
         Self {
             n,
@@ -136,15 +148,18 @@ impl CpuSynthesis {
         let choppiness = spectrum.params.choppiness as f32;
         let velocity = spectrum.params.particle_velocity && field.has_velocity;
         let fft = &*self.fft;
+        let parallel = self.parallel;
         let run =
             |((cs, scratch), out): ((&CascadeSpectrum, &mut CascadeScratch), &mut CascadeField)| {
-                synthesize_cascade(cs, t, choppiness, velocity, fft, scratch, out)
+                synthesize_cascade(cs, t, choppiness, velocity, fft, parallel, scratch, out)
             };
         let cascades = spectrum.cascades.iter().zip(self.scratch.iter_mut());
-        if self.parallel {
-            cascades
-                .zip(field.cascades.iter_mut())
-                .par_bridge()
+        if parallel {
+            spectrum
+                .cascades
+                .par_iter()
+                .zip(self.scratch.par_iter_mut())
+                .zip(field.cascades.par_iter_mut())
                 .for_each(run);
         } else {
             cascades.zip(field.cascades.iter_mut()).for_each(run);
@@ -154,13 +169,16 @@ impl CpuSynthesis {
 }
 
 /// One cascade: evolve h0 to h̃(k, t), then for each packed pair filter, row FFT, transpose
-/// and column FFT. Each pair's pipeline touches about 1.3 MB at N = 256, which stays in L2.
+/// and column FFT (the pairs in parallel when `parallel`). Each pair's pipeline touches
+/// about 1.3 MB at N = 256, which stays in L2.
+#[allow(clippy::too_many_arguments)]
 fn synthesize_cascade(
     cs: &CascadeSpectrum,
     t: f64,
     lambda: f32,
     velocity: bool,
     fft: &dyn Fft<f32>,
+    parallel: bool,
     scratch: &mut CascadeScratch,
     out: &mut CascadeField,
 ) {
@@ -177,24 +195,33 @@ fn synthesize_cascade(
     } else {
         &FieldPair::GEOMETRY
     };
-    for &pair in pairs {
-        let source = match pair {
-            FieldPair::VelocityXy | FieldPair::VelocityZ => &scratch.rate,
-            _ => &scratch.height,
+    let (height, rate) = (&scratch.height, &scratch.rate);
+    let transform =
+        |((&pair, work), dst): ((&FieldPair, &mut PairScratch), &mut Vec<Complex32>)| {
+            let source = match pair {
+                FieldPair::VelocityXy | FieldPair::VelocityZ => rate,
+                _ => height,
+            };
+            apply_filter(cs, pair, lambda, source, &mut work.block);
+            // Rows: along k_x for every stored k_y; the unstored rows are zero and skipped.
+            fft.process_with_scratch(&mut work.block, &mut work.fft);
+            transpose_into_columns(&work.block, &mut work.transposed, dst, cs.n, cs.quarter);
+            // Columns: along k_y for every x, giving the field at (x, y), x-major.
+            fft.process_with_scratch(dst, &mut work.fft);
         };
-        apply_filter(cs, pair, lambda, source, &mut scratch.block);
-        // Rows: along k_x for every stored k_y; the unstored rows are zero and skipped.
-        fft.process_with_scratch(&mut scratch.block, &mut scratch.fft);
-        let dst = &mut out.pairs[pair as usize];
-        transpose_into_columns(
-            &scratch.block,
-            &mut scratch.transposed,
-            dst,
-            cs.n,
-            cs.quarter,
-        );
-        // Columns: along k_y for every x, giving the field at (x, y), x-major.
-        fft.process_with_scratch(dst, &mut scratch.fft);
+    // The pair buffers are in `FieldPair` order, as `pairs` lists them.
+    if parallel {
+        pairs
+            .par_iter()
+            .zip(scratch.pairs.par_iter_mut())
+            .zip(out.pairs.par_iter_mut().take(pairs.len()))
+            .for_each(transform);
+    } else {
+        pairs
+            .iter()
+            .zip(scratch.pairs.iter_mut())
+            .zip(out.pairs.iter_mut().take(pairs.len()))
+            .for_each(transform);
     }
     out.interleave();
 }

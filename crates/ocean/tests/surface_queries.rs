@@ -126,9 +126,11 @@ fn batched_queries_equal_single_queries() {
     // then moved to the origin to first order (error second order in the step); the other
     // fields are those of the last iterate, so they may differ by up to twice the
     // tolerance times their gradient, which a finite difference bounds here.
+    // The elevation's error is second order: tolerance² times its curvature, bounded here
+    // by second differences.
     let fd = 0.05;
     let (mut worst_h, mut worst_v, mut worst_n) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut grad_v, mut grad_n) = (0.0f64, 0.0f64);
+    let (mut grad_v, mut grad_n, mut curvature) = (0.0f64, 0.0f64, 0.0f64);
     for (i, ((p, h), s)) in pts.iter().zip(&heights).zip(&samples).enumerate() {
         assert_eq!(*h, ocean.elevation(p[0], p[1]));
         assert_eq!(
@@ -144,13 +146,20 @@ fn batched_queries_equal_single_queries() {
         }
         for (dx, dy) in [(fd, 0.0), (0.0, fd)] {
             let near = ocean.sample(p[0] + dx, p[1] + dy);
+            let far = ocean.sample(p[0] - dx, p[1] - dy);
+            let second = (near.elevation + far.elevation - 2.0 * single.elevation) / (fd * fd);
+            curvature = curvature.max(second.abs());
             for k in 0..3 {
                 grad_v = grad_v.max((near.velocity[k] - single.velocity[k]).abs() / fd);
                 grad_n = grad_n.max((near.normal[k] - single.normal[k]).abs() / fd);
             }
         }
     }
-    assert!(worst_h < 1e-4, "elevations differ by {worst_h} m");
+    let tolerance2 = INVERSION_TOLERANCE * INVERSION_TOLERANCE;
+    assert!(
+        worst_h <= 4.0 * tolerance2 * curvature,
+        "elevations differ by {worst_h} m, curvature {curvature} /m"
+    );
     let bound = 2.0 * INVERSION_TOLERANCE * 1.5;
     assert!(
         worst_v <= bound * grad_v,
