@@ -43,19 +43,17 @@ pub fn sin_cos_f32(x: f64) -> (f32, f32) {
     )
 }
 
-/// Scratch of one cascade: the evolved spectra, and the buffers of each packed pair.
+/// Scratch of one cascade: the evolved spectra.
 #[derive(Clone)]
 struct CascadeScratch {
     /// h̃(k, t) on the stored rows (`rows × n`, zero in the unstored columns).
     height: Vec<Complex32>,
     /// ∂h̃/∂t on the stored rows (empty without velocity).
     rate: Vec<Complex32>,
-    /// One per [`FieldPair`], so that the pairs of a cascade transform in parallel.
-    pairs: Vec<PairScratch>,
 }
 
-/// Scratch of one packed pair's inverse FFT.
-#[derive(Clone)]
+/// Scratch of one packed pair's inverse FFT: one per thread (see [`PAIR_SCRATCH`]).
+#[derive(Default)]
 struct PairScratch {
     /// The packed spectrum, `rows × n`; the row FFT works in place on it.
     block: Vec<Complex32>,
@@ -65,10 +63,19 @@ struct PairScratch {
     fft: Vec<Complex32>,
 }
 
+thread_local! {
+    /// The pair scratch of this thread. Pairs of every cascade are transformed in parallel,
+    /// so a scratch per pair would leave 18 buffers of 0.5 MB to go cold between updates;
+    /// one per thread stays in its L2. Only ever borrowed around one pair's transform,
+    /// which calls nothing that could transform another on this thread.
+    static PAIR_SCRATCH: std::cell::RefCell<PairScratch> =
+        std::cell::RefCell::new(PairScratch::default());
+}
+
 impl std::fmt::Debug for CascadeScratch {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("CascadeScratch")
-            .field("pairs", &self.pairs.len())
+            .field("len", &self.height.len())
             .finish()
     }
 }
@@ -103,20 +110,13 @@ impl CpuSynthesis {
         let n = spectrum.params.grid;
         let fft = FftPlanner::<f32>::new().plan_fft_inverse(n);
         let len = (n / 2 + 1) * n;
-        let pair = PairScratch {
-            block: vec![Complex32::ZERO; len],
-            transposed: vec![Complex32::ZERO; len],
-            fft: vec![Complex32::ZERO; fft.get_inplace_scratch_len()],
-        };
-        let velocity = spectrum.params.particle_velocity;
         let scratch = CascadeScratch {
             height: vec![Complex32::ZERO; len],
-            rate: if velocity {
+            rate: if spectrum.params.particle_velocity {
                 vec![Complex32::ZERO; len]
             } else {
                 Vec::new()
             },
-            pairs: vec![pair; if velocity { 6 } else { 4 }],
         };
         Self {
             n,
@@ -196,30 +196,35 @@ fn synthesize_cascade(
         &FieldPair::GEOMETRY
     };
     let (height, rate) = (&scratch.height, &scratch.rate);
-    let transform =
-        |((&pair, work), dst): ((&FieldPair, &mut PairScratch), &mut Vec<Complex32>)| {
-            let source = match pair {
-                FieldPair::VelocityXy | FieldPair::VelocityZ => rate,
-                _ => height,
-            };
+    let len = height.len();
+    let transform = |(&pair, dst): (&FieldPair, &mut Vec<Complex32>)| {
+        let source = match pair {
+            FieldPair::VelocityXy | FieldPair::VelocityZ => rate,
+            _ => height,
+        };
+        PAIR_SCRATCH.with_borrow_mut(|work| {
+            // Every entry is written before it is read: no clearing needed.
+            work.block.resize(len, Complex32::ZERO);
+            work.transposed.resize(len, Complex32::ZERO);
+            work.fft
+                .resize(fft.get_inplace_scratch_len(), Complex32::ZERO);
             apply_filter(cs, pair, lambda, source, &mut work.block);
             // Rows: along k_x for every stored k_y; the unstored rows are zero and skipped.
             fft.process_with_scratch(&mut work.block, &mut work.fft);
             transpose_into_columns(&work.block, &mut work.transposed, dst, cs.n, cs.quarter);
             // Columns: along k_y for every x, giving the field at (x, y), x-major.
             fft.process_with_scratch(dst, &mut work.fft);
-        };
+        });
+    };
     // The pair buffers are in `FieldPair` order, as `pairs` lists them.
     if parallel {
         pairs
             .par_iter()
-            .zip(scratch.pairs.par_iter_mut())
             .zip(out.pairs.par_iter_mut().take(pairs.len()))
             .for_each(transform);
     } else {
         pairs
             .iter()
-            .zip(scratch.pairs.iter_mut())
             .zip(out.pairs.iter_mut().take(pairs.len()))
             .for_each(transform);
     }
