@@ -107,21 +107,19 @@ impl CascadeField {
     /// are the pairs in [`FieldPair`] order, real then imaginary part; empty (velocity)
     /// buffers leave their zero lanes alone.
     pub fn interleave(&mut self) {
-        let [d, hs, slope, stretch, vxy, vz] = &self.pairs;
-        let geometry = d.iter().zip(hs).zip(slope).zip(stretch);
-        if vxy.is_empty() || vz.is_empty() {
-            for (node, (((d, hs), sl), st)) in self.nodes.iter_mut().zip(geometry) {
-                node.0[..8]
-                    .copy_from_slice(&[d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im]);
-            }
-            return;
-        }
-        let all = geometry.zip(vxy).zip(vz);
-        for (node, (((((d, hs), sl), st), v), w)) in self.nodes.iter_mut().zip(all) {
-            node.0 = [
-                d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im, v.re, v.im, w.re, w.im,
-            ];
-        }
+        interleave_into(&mut self.nodes, &self.pairs, 0);
+    }
+
+    /// [`CascadeField::interleave`] in blocks of rows on the current rayon pool (the same
+    /// result).
+    pub fn interleave_parallel(&mut self) {
+        use rayon::prelude::*;
+        let block = 16 * self.n;
+        let pairs = &self.pairs;
+        self.nodes
+            .par_chunks_mut(block)
+            .enumerate()
+            .for_each(|(i, nodes)| interleave_into(nodes, pairs, i * block));
     }
 
     /// The buffer of `pair`.
@@ -173,6 +171,29 @@ impl CascadeField {
     pub fn height_variance(&self) -> f64 {
         let h = self.pair(FieldPair::HeightShear);
         h.iter().map(|c| (c.re as f64) * (c.re as f64)).sum::<f64>() / h.len() as f64
+    }
+}
+
+/// Writes the nodes from `start` on (as many as `nodes` holds) from the pair buffers.
+fn interleave_into(nodes: &mut [QueryNode], pairs: &[Vec<Complex32>; 6], start: usize) {
+    let end = start + nodes.len();
+    let [d, hs, slope, stretch, vxy, vz] = pairs;
+    let geometry = d[start..end]
+        .iter()
+        .zip(&hs[start..end])
+        .zip(&slope[start..end])
+        .zip(&stretch[start..end]);
+    if vxy.is_empty() || vz.is_empty() {
+        for (node, (((d, hs), sl), st)) in nodes.iter_mut().zip(geometry) {
+            node.0[..8].copy_from_slice(&[d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im]);
+        }
+        return;
+    }
+    let all = geometry.zip(&vxy[start..end]).zip(&vz[start..end]);
+    for (node, (((((d, hs), sl), st), v), w)) in nodes.iter_mut().zip(all) {
+        node.0 = [
+            d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im, v.re, v.im, w.re, w.im,
+        ];
     }
 }
 

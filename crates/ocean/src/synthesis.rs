@@ -222,13 +222,14 @@ fn synthesize_cascade(
             .par_iter()
             .zip(out.pairs.par_iter_mut().take(pairs.len()))
             .for_each(transform);
+        out.interleave_parallel();
     } else {
         pairs
             .iter()
             .zip(out.pairs.iter_mut().take(pairs.len()))
             .for_each(transform);
+        out.interleave();
     }
-    out.interleave();
 }
 
 /// h̃ = h0·e^{−iωt} + conj(h0(−k))·e^{iωt} (waves travel toward +k) and
