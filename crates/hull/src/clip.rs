@@ -22,12 +22,13 @@ impl DepthTriangle {
 
     /// Centroid C, m.
     pub fn centroid(&self) -> DVec3 {
-        (self.points[0] + self.points[1] + self.points[2]) / 3.0
+        // × ⅓ rather than ÷ 3: one multiplication a component instead of a division.
+        (self.points[0] + self.points[1] + self.points[2]) * (1.0 / 3.0)
     }
 
     /// Depth at the centroid, C_h, m (depth is linear over the triangle).
     pub fn centroid_depth(&self) -> f64 {
-        (self.depths[0] + self.depths[1] + self.depths[2]) / 3.0
+        (self.depths[0] + self.depths[1] + self.depths[2]) * (1.0 / 3.0)
     }
 
     /// Centre of pressure of a hydrostatic pressure linear over the triangle and zero at
@@ -40,7 +41,7 @@ impl DepthTriangle {
             return self.centroid();
         }
         let [a, b, c] = self.points;
-        ((a + b + c) * sum + a * p[0] + b * p[1] + c * p[2]) / (4.0 * sum)
+        ((a + b + c) * sum + a * p[0] + b * p[1] + c * p[2]) * (4.0 * sum).recip()
     }
 }
 

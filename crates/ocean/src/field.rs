@@ -56,27 +56,26 @@ pub struct CascadeField {
     pub nodes: Vec<QueryNode>,
 }
 
-/// Every field of one grid node, as the surface queries read them.
+/// The fields of one grid node the surface queries read, in 32 bytes: a corner and its
+/// neighbour along y share a cache line.
 ///
-/// Lanes: λD_x, λD_y, h, ∂(λD_x)/∂y, ∂h/∂x, ∂h/∂y, ∂(λD_x)/∂x, ∂(λD_y)/∂y, v_x, v_y, v_z and
-/// the unused imaginary part of the v_z buffer — the [`FieldPair`]s in order (the `LANE_*`
-/// constants name them). Velocities are zero when not synthesised.
+/// Lanes: λD_x, λD_y, h, ∂h/∂x, ∂h/∂y, v_x, v_y, v_z (the `LANE_*` constants name them).
+/// Velocities are zero when not synthesised. The displacement's own derivatives (stretch
+/// and shear, for the Jacobian and the normal) are not stored: the queries take them from
+/// the bilinear displacement, whose gradient the inversion needs anyway, so a node costs
+/// two thirds of the memory traffic of all twelve fields.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(16))]
-pub struct QueryNode(pub [f32; 12]);
+#[repr(C, align(32))]
+pub struct QueryNode(pub [f32; 8]);
 
 /// Lane of λD_x in a [`QueryNode`] (λD_y follows).
 pub const LANE_DISPLACEMENT: usize = 0;
 /// Lane of h.
 pub const LANE_HEIGHT: usize = 2;
-/// Lane of ∂(λD_x)/∂y.
-pub const LANE_SHEAR: usize = 3;
 /// Lane of ∂h/∂x (∂h/∂y follows).
-pub const LANE_SLOPE: usize = 4;
-/// Lane of ∂(λD_x)/∂x (∂(λD_y)/∂y follows).
-pub const LANE_STRETCH: usize = 6;
+pub const LANE_SLOPE: usize = 3;
 /// Lane of v_x (v_y, v_z follow).
-pub const LANE_VELOCITY: usize = 8;
+pub const LANE_VELOCITY: usize = 5;
 
 impl CascadeField {
     pub(crate) fn new(patch_size: f64, n: usize, velocity: bool) -> Self {
@@ -103,9 +102,8 @@ impl CascadeField {
         }
     }
 
-    /// Rebuilds [`CascadeField::nodes`] from the pair buffers (after a synthesis). The lanes
-    /// are the pairs in [`FieldPair`] order, real then imaginary part; empty (velocity)
-    /// buffers leave their zero lanes alone.
+    /// Rebuilds [`CascadeField::nodes`] from the pair buffers (after a synthesis); empty
+    /// (velocity) buffers leave their zero lanes alone.
     pub fn interleave(&mut self) {
         interleave_into(&mut self.nodes, &self.pairs, 0);
     }
@@ -177,23 +175,20 @@ impl CascadeField {
 /// Writes the nodes from `start` on (as many as `nodes` holds) from the pair buffers.
 fn interleave_into(nodes: &mut [QueryNode], pairs: &[Vec<Complex32>; 6], start: usize) {
     let end = start + nodes.len();
-    let [d, hs, slope, stretch, vxy, vz] = pairs;
+    let [d, hs, slope, _, vxy, vz] = pairs;
     let geometry = d[start..end]
         .iter()
         .zip(&hs[start..end])
-        .zip(&slope[start..end])
-        .zip(&stretch[start..end]);
+        .zip(&slope[start..end]);
     if vxy.is_empty() || vz.is_empty() {
-        for (node, (((d, hs), sl), st)) in nodes.iter_mut().zip(geometry) {
-            node.0[..8].copy_from_slice(&[d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im]);
+        for (node, ((d, hs), sl)) in nodes.iter_mut().zip(geometry) {
+            node.0[..5].copy_from_slice(&[d.re, d.im, hs.re, sl.re, sl.im]);
         }
         return;
     }
     let all = geometry.zip(&vxy[start..end]).zip(&vz[start..end]);
-    for (node, (((((d, hs), sl), st), v), w)) in nodes.iter_mut().zip(all) {
-        node.0 = [
-            d.re, d.im, hs.re, hs.im, sl.re, sl.im, st.re, st.im, v.re, v.im, w.re, w.im,
-        ];
+    for (node, ((((d, hs), sl), v), w)) in nodes.iter_mut().zip(all) {
+        node.0 = [d.re, d.im, hs.re, sl.re, sl.im, v.re, v.im, w.re];
     }
 }
 

@@ -58,8 +58,8 @@ pub use cascade::{CascadeBand, cascade_bands};
 pub use dispersion::Dispersion;
 pub use error::OceanError;
 pub use field::{
-    CascadeField, FieldPair, LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SHEAR, LANE_SLOPE, LANE_STRETCH,
-    LANE_VELOCITY, OceanField, QueryNode,
+    CascadeField, FieldPair, LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SLOPE, LANE_VELOCITY, OceanField,
+    QueryNode,
 };
 pub use ocean::{Engine, Ocean};
 pub use ocean_spectrum::{CascadeSpectrum, OceanSpectrum, WaveMode};

@@ -2,9 +2,7 @@
 
 use rustfft::num_complex::Complex32;
 
-use crate::field::{
-    LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SHEAR, LANE_SLOPE, LANE_STRETCH, LANE_VELOCITY,
-};
+use crate::field::{LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SLOPE, LANE_VELOCITY};
 use crate::{CascadeField, FieldPair, OceanField, QueryNode};
 
 /// The water surface at one horizontal world point.
@@ -187,8 +185,16 @@ impl Stencil {
 type Gradient = [f32; 6];
 
 /// Number of lanes of a [`QueryNode`].
-const LANES: usize = 12;
+const LANES: usize = 8;
 type Lanes = [f32; LANES];
+
+/// What one read of the cascades gives: every field summed, and the gradients of the
+/// bilinear displacement and height.
+#[derive(Clone, Copy, Debug, Default)]
+struct Read {
+    fields: Lanes,
+    grad: Gradient,
+}
 
 /// ⌊x⌋ by truncation and a correction: `f64::floor` is a libm call on baseline x86-64
 /// (no SSE4.1), which would dominate a query.
@@ -218,12 +224,15 @@ impl OceanField {
     /// Every field summed over the cascades at the undisplaced point x0, and the gradients
     /// of the displacement and height: one stencil per cascade.
     #[inline]
-    fn read(&self, x0: [f64; 2]) -> (Lanes, Gradient) {
+    fn read(&self, x0: [f64; 2]) -> Read {
         let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
         for c in &self.cascades {
             Stencil::new(c, x0[0], x0[1]).accumulate(&c.nodes, &mut value, &mut grad);
         }
-        (value, grad)
+        Read {
+            fields: value,
+            grad,
+        }
     }
 
     /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
@@ -244,7 +253,7 @@ impl OceanField {
     }
 
     /// The Lagrangian origin x0 of (x, y) and every field there.
-    fn invert(&self, x: f64, y: f64) -> ([f64; 2], Lanes) {
+    fn invert(&self, x: f64, y: f64) -> ([f64; 2], Read) {
         self.invert_from([x, y], [x, y])
     }
 
@@ -256,14 +265,14 @@ impl OceanField {
     /// warm start that is one read per point. The error left is second order in the step
     /// for the elevation and first order for the other fields (see [`INVERSION_TOLERANCE`]).
     #[inline]
-    fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Lanes) {
+    fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Read) {
         for iteration in 0..MAX_INVERSION_ITERATIONS {
-            let (mut fields, grad) = self.read(x0);
-            let (step, _) = newton_step(p, x0, &fields, &grad);
+            let mut read = self.read(x0);
+            let (step, _) = newton_step(p, x0, &read);
             x0 = [x0[0] + step[0], x0[1] + step[1]];
             if converged(step) || iteration + 1 == MAX_INVERSION_ITERATIONS {
-                settle(&mut fields, &grad, step);
-                return (x0, fields);
+                settle(&mut read, step);
+                return (x0, read);
             }
         }
         unreachable!("the last iteration returns")
@@ -274,7 +283,8 @@ impl OceanField {
 /// the fields and the displacement Jacobian read there: (I + ∇D)·Δ = −(x0 + D − p). Also
 /// returns the inverse (I + ∇D)⁻¹ it used (row-major), for the next point's guess.
 #[inline(always)]
-fn newton_step(p: [f64; 2], x0: [f64; 2], fields: &Lanes, grad: &Gradient) -> ([f64; 2], [f64; 4]) {
+fn newton_step(p: [f64; 2], x0: [f64; 2], read: &Read) -> ([f64; 2], [f64; 4]) {
+    let (fields, grad) = (&read.fields, &read.grad);
     let d = [
         f64::from(fields[LANE_DISPLACEMENT]),
         f64::from(fields[LANE_DISPLACEMENT + 1]),
@@ -353,8 +363,9 @@ fn converged(step: [f64; 2]) -> bool {
 /// bilinear height at the origin but for the cross term ∂²h/∂x0∂y0·Δx·Δy and a change of
 /// cell (second order in the step).
 #[inline(always)]
-fn settle(fields: &mut Lanes, grad: &Gradient, step: [f64; 2]) {
-    fields[LANE_HEIGHT] += grad[4] * step[0] as f32 + grad[5] * step[1] as f32;
+fn settle(read: &mut Read, step: [f64; 2]) {
+    let g = &read.grad;
+    read.fields[LANE_HEIGHT] += g[4] * step[0] as f32 + g[5] * step[1] as f32;
 }
 
 impl WaterSurface for OceanField {
@@ -371,7 +382,7 @@ impl WaterSurface for OceanField {
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
-        self.invert(x, y).1[LANE_HEIGHT] as f64
+        self.invert(x, y).1.fields[LANE_HEIGHT] as f64
     }
 }
 
@@ -379,7 +390,7 @@ impl OceanField {
     /// The surface sample above the world point (x, y), its elevation extrapolated `lead`
     /// seconds past the field's time (see [`OceanField::ahead`]).
     pub(crate) fn sample_ahead(&self, x: f64, y: f64, lead: f64) -> SurfaceSample {
-        surface_sample(self.invert(x, y).1, lead)
+        surface_sample(&self.invert(x, y).1, lead)
     }
 
     /// [`OceanField::sample_ahead`] at many points (see [`OceanField::query_batch`]).
@@ -389,7 +400,7 @@ impl OceanField {
         lead: f64,
         out: &mut Vec<SurfaceSample>,
     ) {
-        self.query_batch(points, out, |fields| surface_sample(fields, lead));
+        self.query_batch(points, out, |read| surface_sample(read, lead));
     }
 
     /// [`OceanField::samples_ahead`] without normals and Jacobians.
@@ -399,10 +410,10 @@ impl OceanField {
         lead: f64,
         out: &mut Vec<SurfacePoint>,
     ) {
-        self.query_batch(points, out, |fields| {
-            let f = widen(fields);
+        self.query_batch(points, out, |read| {
+            let (f, g) = widen(read);
             SurfacePoint {
-                elevation: elevation_ahead(&f, lead),
+                elevation: elevation_ahead(&f, &g, lead),
                 velocity: [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]],
             }
         });
@@ -421,7 +432,7 @@ impl OceanField {
         &self,
         points: &[[f64; 2]],
         out: &mut Vec<T>,
-        sample: impl Fn(Lanes) -> T,
+        sample: impl Fn(&Read) -> T,
     ) {
         out.clear();
         out.resize(points.len(), T::default());
@@ -431,10 +442,10 @@ impl OceanField {
             // Lane j takes point j·run + r; lanes past the end repeat the last point.
             let index = |j: usize| (j * run + r).min(points.len() - 1);
             let batch: [[f64; 2]; BATCH] = std::array::from_fn(|j| points[index(j)]);
-            let fields = self.invert_batch(&batch, &mut guesses);
-            for (j, f) in fields.into_iter().enumerate() {
+            let reads = self.invert_batch(&batch, &mut guesses);
+            for (j, read) in reads.iter().enumerate() {
                 if j * run + r < points.len() {
-                    out[j * run + r] = sample(f);
+                    out[j * run + r] = sample(read);
                 }
             }
         }
@@ -451,12 +462,12 @@ impl OceanField {
         &self,
         points: &[[f64; 2]; BATCH],
         guesses: &mut [Guess; BATCH],
-    ) -> [Lanes; BATCH] {
+    ) -> [Read; BATCH] {
         let mut x0 = [[0.0f64; 2]; BATCH];
         for j in 0..BATCH {
             x0[j] = guesses[j].origin(points[j]);
         }
-        let mut fields = [[0.0f32; LANES]; BATCH];
+        let mut reads = [Read::default(); BATCH];
         let mut active = [true; BATCH];
         for iteration in 0..MAX_INVERSION_ITERATIONS {
             let last = iteration + 1 == MAX_INVERSION_ITERATIONS;
@@ -465,12 +476,12 @@ impl OceanField {
                 if !active[j] {
                     continue;
                 }
-                let (read, grad) = self.read(x0[j]);
-                let (step, inverse) = newton_step(points[j], x0[j], &read, &grad);
+                let read = self.read(x0[j]);
+                let (step, inverse) = newton_step(points[j], x0[j], &read);
                 x0[j] = [x0[j][0] + step[0], x0[j][1] + step[1]];
                 if converged(step) || last {
-                    fields[j] = read;
-                    settle(&mut fields[j], &grad, step);
+                    reads[j] = read;
+                    settle(&mut reads[j], step);
                     active[j] = false;
                     guesses[j] = Guess::at(points[j], x0[j], inverse);
                 } else {
@@ -481,39 +492,39 @@ impl OceanField {
                 break;
             }
         }
-        fields
+        reads
     }
 }
 
 /// Points inverted side by side in [`OceanField::invert_batch`].
 const BATCH: usize = 8;
 
-/// The lanes in f64.
+/// The lanes and gradients of a read in f64.
 #[inline(always)]
-fn widen(fields: Lanes) -> [f64; LANES] {
+fn widen(read: &Read) -> ([f64; LANES], [f64; 6]) {
     let mut f = [0.0f64; LANES];
-    for (f, &v) in f.iter_mut().zip(&fields) {
+    for (f, &v) in f.iter_mut().zip(&read.fields) {
         *f = f64::from(v);
     }
-    f
+    let mut g = [0.0f64; 6];
+    for (g, &v) in g.iter_mut().zip(&read.grad) {
+        *g = f64::from(v);
+    }
+    (f, g)
 }
 
-/// The surface sample from every field at the Lagrangian origin, the elevation extrapolated
+/// The surface sample from a read at the Lagrangian origin, the elevation extrapolated
 /// `lead` seconds ahead.
 #[inline]
-fn surface_sample(fields: Lanes, lead: f64) -> SurfaceSample {
-    let f = widen(fields);
-    let (hx, hy, dxy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1], f[LANE_SHEAR]);
-    let (dxx, dyy) = (f[LANE_STRETCH], f[LANE_STRETCH + 1]);
+fn surface_sample(read: &Read, lead: f64) -> SurfaceSample {
+    let (f, g) = widen(read);
+    let (hx, hy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1]);
+    let [a, b, c, d] = [g[0], g[1], g[2], g[3]];
     // The surface is P(x0) = (x0 + λD(x0), h(x0)); its normal is ∂P/∂x0 × ∂P/∂y0 with
-    // tangents (1 + D_xx, D_xy, h_x) and (D_xy, 1 + D_yy, h_y). The vertical component
-    // of that product is the Jacobian.
-    let jacobian = jacobian(&f);
-    let normal = [
-        dxy * hy - hx * (1.0 + dyy),
-        dxy * hx - hy * (1.0 + dxx),
-        jacobian,
-    ];
+    // tangents (1 + ∂D_x/∂x0, ∂D_y/∂x0, h_x) and (∂D_x/∂y0, 1 + ∂D_y/∂y0, h_y). The
+    // vertical component of that product is the Jacobian.
+    let jacobian = jacobian(&g);
+    let normal = [c * hy - hx * (1.0 + d), b * hx - hy * (1.0 + a), jacobian];
     let len = (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
     // A folded surface (J ≤ 0) still gets an upward normal: its orientation, not its sign.
     let sign = if normal[2] < 0.0 { -1.0 } else { 1.0 };
@@ -523,21 +534,22 @@ fn surface_sample(fields: Lanes, lead: f64) -> SurfaceSample {
         [0.0, 0.0, 1.0]
     };
     SurfaceSample {
-        elevation: elevation_ahead(&f, lead),
+        elevation: elevation_ahead(&f, &g, lead),
         normal,
         velocity: [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]],
         jacobian,
     }
 }
 
-/// The Jacobian of the horizontal map x0 ↦ x0 + λD(x0) from the lanes.
+/// The Jacobian of the horizontal map x0 ↦ x0 + λD(x0), from the gradient of the bilinear
+/// displacement (the same the inversion's Newton steps use).
 #[inline(always)]
-fn jacobian(f: &[f64; LANES]) -> f64 {
-    let dxy = f[LANE_SHEAR];
-    (1.0 + f[LANE_STRETCH]) * (1.0 + f[LANE_STRETCH + 1]) - dxy * dxy
+fn jacobian(g: &[f64; 6]) -> f64 {
+    (1.0 + g[0]) * (1.0 + g[3]) - g[1] * g[2]
 }
 
-/// The elevation from the lanes at the Lagrangian origin, extrapolated `lead` seconds ahead.
+/// The elevation from the lanes and gradients at the Lagrangian origin, extrapolated
+/// `lead` seconds ahead.
 ///
 /// Each surface particle moves on at its velocity V for `lead` seconds:
 /// P(x0, t + τ) = P(x0, t) + τ·V(x0). The particle that arrives over the query point
@@ -546,20 +558,18 @@ fn jacobian(f: &[f64; LANES]) -> f64 {
 /// condition ∂η/∂t = v_z − v_h·∇η in Lagrangian coordinates. Where the surface
 /// nearly folds (J → 0) the inverse is unbounded; there the shift is v_h itself.
 #[inline(always)]
-fn elevation_ahead(f: &[f64; LANES], lead: f64) -> f64 {
+fn elevation_ahead(f: &[f64; LANES], g: &[f64; 6], lead: f64) -> f64 {
     let h = f[LANE_HEIGHT];
     if lead == 0.0 {
         return h;
     }
-    let (hx, hy, dxy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1], f[LANE_SHEAR]);
-    let (dxx, dyy) = (f[LANE_STRETCH], f[LANE_STRETCH + 1]);
+    let (hx, hy) = (f[LANE_SLOPE], f[LANE_SLOPE + 1]);
+    let [a, b, c, d] = [g[0], g[1], g[2], g[3]];
     let [vx, vy, vz] = [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]];
-    let jacobian = jacobian(f);
+    let jacobian = jacobian(g);
     let (wx, wy) = if jacobian > 0.1 {
-        (
-            ((1.0 + dyy) * vx - dxy * vy) / jacobian,
-            ((1.0 + dxx) * vy - dxy * vx) / jacobian,
-        )
+        let k = jacobian.recip();
+        (((1.0 + d) * vx - b * vy) * k, ((1.0 + a) * vy - c * vx) * k)
     } else {
         (vx, vy)
     };
