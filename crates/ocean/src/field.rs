@@ -14,7 +14,8 @@ pub enum FieldPair {
     HeightShear = 1,
     /// Slopes ∂h/∂x + i·∂h/∂y.
     Slope = 2,
-    /// Displacement derivatives ∂(λD_x)/∂x + i·∂(λD_y)/∂y.
+    /// Displacement derivatives ∂(λD_x)/∂x + i·∂(λD_y)/∂y; synthesised only with
+    /// [`crate::OceanParams::stretch`].
     Stretch = 3,
     /// Horizontal particle velocity v_x + i·v_y, m/s.
     VelocityXy = 4,
@@ -29,6 +30,15 @@ impl FieldPair {
         FieldPair::HeightShear,
         FieldPair::Slope,
         FieldPair::Stretch,
+    ];
+    /// Every pair, in buffer order.
+    pub const ALL: [FieldPair; 6] = [
+        FieldPair::Displacement,
+        FieldPair::HeightShear,
+        FieldPair::Slope,
+        FieldPair::Stretch,
+        FieldPair::VelocityXy,
+        FieldPair::VelocityZ,
     ];
     /// The two pairs of the particle velocity.
     pub const VELOCITY: [FieldPair; 2] = [FieldPair::VelocityXy, FieldPair::VelocityZ];
@@ -78,7 +88,7 @@ pub const LANE_SLOPE: usize = 3;
 pub const LANE_VELOCITY: usize = 5;
 
 impl CascadeField {
-    pub(crate) fn new(patch_size: f64, n: usize, velocity: bool) -> Self {
+    pub(crate) fn new(patch_size: f64, n: usize, velocity: bool, stretch: bool) -> Self {
         let buffer = |on: bool| {
             if on {
                 vec![Complex32::ZERO; n * n]
@@ -94,7 +104,7 @@ impl CascadeField {
                 buffer(true),
                 buffer(true),
                 buffer(true),
-                buffer(true),
+                buffer(stretch),
                 buffer(velocity),
                 buffer(velocity),
             ],
@@ -152,11 +162,15 @@ impl CascadeField {
 
     /// Jacobian of this cascade's horizontal map x0 ↦ x0 + λ·D(x0) at grid node (ix, iy):
     /// J = (1 + ∂D_x/∂x)(1 + ∂D_y/∂y) − (∂D_x/∂y)². J < 0 where the surface folds over
-    /// (breaking crests, whitecaps).
-    pub fn jacobian(&self, ix: usize, iy: usize) -> f32 {
+    /// (breaking crests, whitecaps). `None` unless the stretch is synthesised
+    /// ([`crate::OceanParams::stretch`]).
+    pub fn jacobian(&self, ix: usize, iy: usize) -> Option<f32> {
+        if self.pair(FieldPair::Stretch).is_empty() {
+            return None;
+        }
         let st = self.at(FieldPair::Stretch, ix, iy);
         let shear = self.at(FieldPair::HeightShear, ix, iy).im;
-        (1.0 + st.re) * (1.0 + st.im) - shear * shear
+        Some((1.0 + st.re) * (1.0 + st.im) - shear * shear)
     }
 
     /// Particle velocity (v_x, v_y, v_z) at grid node (ix, iy), m/s; zero when not synthesised.
@@ -204,13 +218,14 @@ pub struct OceanField {
 }
 
 impl OceanField {
-    /// Zeroed fields for cascades of the given patch sizes (m) on an `n` grid.
-    pub fn new(patch_sizes: &[f64], n: usize, velocity: bool) -> Self {
+    /// Zeroed fields for cascades of the given patch sizes (m) on an `n` grid, with the
+    /// velocity and the stretch buffers or without.
+    pub fn new(patch_sizes: &[f64], n: usize, velocity: bool, stretch: bool) -> Self {
         Self {
             time: 0.0,
             cascades: patch_sizes
                 .iter()
-                .map(|&l| CascadeField::new(l, n, velocity))
+                .map(|&l| CascadeField::new(l, n, velocity, stretch))
                 .collect(),
             has_velocity: velocity,
         }

@@ -81,6 +81,11 @@ pub struct OceanParams {
     /// Also synthesise the surface particle velocity (two more FFTs per cascade), which the
     /// hull forces need for the relative water velocity. Default true.
     pub particle_velocity: bool,
+    /// Also synthesise the stretch ∂(λD_x)/∂x, ∂(λD_y)/∂y on the grid (the
+    /// [`crate::FieldPair::Stretch`] buffers, one more FFT per cascade), for
+    /// [`crate::CascadeField::jacobian`]. The surface queries never need it: they take the
+    /// displacement's gradient from its bilinear interpolation. Default false.
+    pub stretch: bool,
     /// Gravitational acceleration g, m/s². Default 9.81; allowed [1, 30].
     pub gravity: f64,
     /// Sea water density ρ_sea, kg/m³. Default 1025.0 (Table 1); allowed [900, 1100].
@@ -114,6 +119,7 @@ impl Default for OceanParams {
             cascade_sizes: vec![500.0, 85.0, 16.0],
             seed: 0,
             particle_velocity: true,
+            stretch: false,
             gravity: 9.81,
             water_density: 1025.0,
             surface_tension: 0.074,

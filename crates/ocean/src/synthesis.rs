@@ -132,6 +132,7 @@ impl CpuSynthesis {
             &spectrum.params.cascade_sizes,
             spectrum.params.grid,
             spectrum.params.particle_velocity,
+            spectrum.params.stretch,
         )
     }
 
@@ -183,21 +184,11 @@ fn synthesize_cascade(
     out: &mut CascadeField,
 ) {
     evolve(cs, t, velocity, &mut scratch.height, &mut scratch.rate);
-    let pairs: &[FieldPair] = if velocity {
-        &[
-            FieldPair::Displacement,
-            FieldPair::HeightShear,
-            FieldPair::Slope,
-            FieldPair::Stretch,
-            FieldPair::VelocityXy,
-            FieldPair::VelocityZ,
-        ]
-    } else {
-        &FieldPair::GEOMETRY
-    };
     let (height, rate) = (&scratch.height, &scratch.rate);
     let len = height.len();
-    let transform = |(&pair, dst): (&FieldPair, &mut Vec<Complex32>)| {
+    // A pair is synthesised where its buffer is allocated (see `CascadeField::new`).
+    let transform = |(i, dst): (usize, &mut Vec<Complex32>)| {
+        let pair = FieldPair::ALL[i];
         let source = match pair {
             FieldPair::VelocityXy | FieldPair::VelocityZ => rate,
             _ => height,
@@ -216,17 +207,21 @@ fn synthesize_cascade(
             fft.process_with_scratch(dst, &mut work.fft);
         });
     };
-    // The pair buffers are in `FieldPair` order, as `pairs` lists them.
+    let wanted = |(i, dst): &(usize, &mut Vec<Complex32>)| {
+        !dst.is_empty() && (velocity || !FieldPair::VELOCITY.contains(&FieldPair::ALL[*i]))
+    };
     if parallel {
-        pairs
-            .par_iter()
-            .zip(out.pairs.par_iter_mut().take(pairs.len()))
+        out.pairs
+            .par_iter_mut()
+            .enumerate()
+            .filter(wanted)
             .for_each(transform);
         out.interleave_parallel();
     } else {
-        pairs
-            .iter()
-            .zip(out.pairs.iter_mut().take(pairs.len()))
+        out.pairs
+            .iter_mut()
+            .enumerate()
+            .filter(wanted)
             .for_each(transform);
         out.interleave();
     }

@@ -38,6 +38,8 @@ fn every_gpu_field_matches_the_cpu_backend() {
             } else {
                 vec![400.0, 70.0, 13.0]
             },
+            // Every pair, the stretch included, is compared.
+            stretch: true,
             ..OceanParams::default()
         };
         let spec = OceanSpectrum::new(&params).unwrap();

@@ -65,6 +65,7 @@ fn a_lone_mode_is_a_regular_wave_travelling_at_the_phase_speed() {
         grid: 64,
         cascade_sizes: vec![200.0],
         choppiness: 0.8,
+        stretch: true,
         ..OceanParams::default()
     };
     let (mx, my, amplitude, phase) = (5, -3, 0.7, 0.4);
@@ -115,7 +116,8 @@ fn a_lone_mode_is_a_regular_wave_travelling_at_the_phase_speed() {
                 worst = errs.iter().fold(worst, |w, e| w.max(e.abs()));
                 // Under the crest the map compresses: J = 1 − λ·A·k·cos(arg).
                 let j = 1.0 - lambda * amplitude * k * arg.cos();
-                assert!((c.jacobian(ix, iy) as f64 - j).abs() < 1e-5);
+                let got_j = c.jacobian(ix, iy).expect("the stretch is synthesised");
+                assert!((got_j as f64 - j).abs() < 1e-5);
             }
         }
         assert!(worst < 1e-5 * amplitude, "t = {t}: worst error {worst:e} m");
@@ -162,6 +164,7 @@ fn every_field_equals_a_naive_dft_of_its_filter() {
         fetch: 2000.0,
         choppiness: lambda,
         seed: 7,
+        stretch: true,
         ..OceanParams::default()
     };
     let spectrum = OceanSpectrum::new(&params).unwrap();
@@ -367,6 +370,7 @@ fn parallel_synthesis_is_bit_identical_to_sequential() {
     let spectrum = OceanSpectrum::new(&OceanParams {
         grid: 64,
         cascade_sizes: vec![500.0, 130.0, 35.0],
+        stretch: true,
         ..OceanParams::default()
     })
     .unwrap();
@@ -385,5 +389,35 @@ fn parallel_synthesis_is_bit_identical_to_sequential() {
     pool.install(|| par.synthesize(&spectrum, 3.0, &mut b));
     for (ca, cb) in a.cascades.iter().zip(&b.cascades) {
         assert_eq!(ca.pairs, cb.pairs);
+    }
+}
+
+#[test]
+fn the_stretch_is_optional_and_changes_nothing_else() {
+    let base = OceanParams {
+        grid: 64,
+        cascade_sizes: vec![300.0, 80.0],
+        ..OceanParams::default()
+    };
+    assert!(!base.stretch, "off by default");
+    let without = synthesize(&OceanSpectrum::new(&base).unwrap(), 12.5);
+    let with = synthesize(
+        &OceanSpectrum::new(&OceanParams {
+            stretch: true,
+            ..base
+        })
+        .unwrap(),
+        12.5,
+    );
+    for (a, b) in without.cascades.iter().zip(&with.cascades) {
+        assert!(a.pair(FieldPair::Stretch).is_empty());
+        assert_eq!(a.jacobian(3, 4), None);
+        assert!(b.jacobian(3, 4).is_some_and(|j| j.is_finite() && j != 1.0));
+        for pair in FieldPair::ALL {
+            if pair != FieldPair::Stretch {
+                assert_eq!(a.pair(pair), b.pair(pair), "{pair:?}");
+            }
+        }
+        assert_eq!(a.nodes, b.nodes);
     }
 }
