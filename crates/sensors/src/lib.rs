@@ -37,6 +37,7 @@ mod error;
 mod radar;
 mod scene;
 mod sonar;
+mod terrain;
 mod weather;
 
 pub use camera::{
@@ -47,4 +48,5 @@ pub use error::SensorError;
 pub use radar::{RadarMode, RadarSpec, RadarState, Track, radar_step};
 pub use scene::{Obstacle, SensorScene, VesselTarget};
 pub use sonar::{SonarReturn, SonarSpec, sonar_scan};
+pub use terrain::TerrainCells;
 pub use weather::Weather;

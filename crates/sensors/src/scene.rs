@@ -6,6 +6,8 @@ use parry3d::math::Pose;
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::Shape;
 
+use crate::TerrainCells;
+
 /// A static obstacle: a terrain heightfield, the seabed, an enclosure wall.
 #[derive(Clone, Copy)]
 pub struct Obstacle<'a> {
@@ -15,6 +17,9 @@ pub struct Obstacle<'a> {
     pub pose: Pose,
     /// Its world-frame bounding box (rays that miss it skip the shape).
     pub aabb: Aabb,
+    /// The cell maxima of a heightfield shape, for casts that skip the cells a ray passes
+    /// over (same answer, see [`TerrainCells`]); `None` casts through parry directly.
+    pub cells: Option<&'a TerrainCells>,
 }
 
 impl<'a> Obstacle<'a> {
@@ -24,6 +29,16 @@ impl<'a> Obstacle<'a> {
             shape,
             pose,
             aabb: shape.compute_aabb(&pose),
+            cells: None,
+        }
+    }
+
+    /// The obstacle with the cell maxima of its heightfield (computed once for a static
+    /// terrain).
+    pub fn with_cells(self, cells: &'a TerrainCells) -> Self {
+        Self {
+            cells: Some(cells),
+            ..self
         }
     }
 }
@@ -93,7 +108,15 @@ impl<'a> SensorScene<'a> {
             if o.aabb.cast_local_ray(&ray, nearest, true).is_none() {
                 continue;
             }
-            if let Some(t) = o.shape.cast_ray(&o.pose, &ray, nearest, true) {
+            let t = match (o.cells, o.shape.as_heightfield()) {
+                (Some(cells), Some(field)) => {
+                    // As `RayCast::cast_ray` does: the ray into the shape's frame.
+                    let local = ray.inverse_transform_by(&o.pose);
+                    cells.cast_local_ray(field, &local, nearest, true)
+                }
+                _ => o.shape.cast_ray(&o.pose, &ray, nearest, true),
+            };
+            if let Some(t) = t {
                 nearest = t;
                 hit = true;
             }

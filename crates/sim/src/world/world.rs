@@ -7,7 +7,7 @@ use std::sync::Arc;
 use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{Action, BodyState, HullForces, HullWrench, ThrusterState, Vessel, Wind};
 use aeolus_ocean::WaterSurface;
-use aeolus_sensors::{Obstacle, SensorScene, VesselTarget};
+use aeolus_sensors::{Obstacle, SensorScene, TerrainCells, VesselTarget};
 use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 use rayon::prelude::*;
@@ -117,6 +117,8 @@ pub struct World {
     pub terrain: Vec<Heightmap>,
     /// The islands' heightfield colliders.
     pub obstacles: Vec<ColliderHandle>,
+    /// The cell maxima of each of `obstacles` (for the sensors' ray casts).
+    pub obstacle_cells: Vec<Option<TerrainCells>>,
     /// The walls' colliders.
     pub walls: Vec<ColliderHandle>,
     /// Simulation time, s.
@@ -172,6 +174,7 @@ impl World {
         };
         let mut terrain = Vec::with_capacity(spec.islands.len());
         let mut obstacles = Vec::with_capacity(spec.islands.len());
+        let mut obstacle_cells = Vec::with_capacity(spec.islands.len());
         let mut walls = Vec::with_capacity(spec.walls.len());
         for (k, island) in spec.islands.iter().enumerate() {
             let key = |f: &str| format!("islands[{k}].{f}");
@@ -214,7 +217,14 @@ impl World {
                 Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
             ))
             .build();
-            obstacles.push(physics.insert_collider(collider, None));
+            let handle = physics.insert_collider(collider, None);
+            obstacle_cells.push(
+                physics.colliders[handle]
+                    .shape()
+                    .as_heightfield()
+                    .map(TerrainCells::new),
+            );
+            obstacles.push(handle);
             terrain.push(map);
         }
         for (k, wall) in spec.walls.iter().enumerate() {
@@ -452,6 +462,7 @@ impl World {
             vessels,
             terrain,
             obstacles,
+            obstacle_cells,
             walls,
             time: 0.0,
             steps: 0,
@@ -491,7 +502,13 @@ impl World {
     /// sets.
     pub fn sensor_scene(&self, walls: bool) -> SensorScene<'_> {
         let shown: &[ColliderHandle] = if walls { &self.walls } else { &[] };
-        scene_of(&self.physics, &self.vessels, &self.obstacles, shown)
+        scene_of(
+            &self.physics,
+            &self.vessels,
+            &self.obstacles,
+            &self.obstacle_cells,
+            shown,
+        )
     }
 
     /// Moves vessel `i` to (x, y) with heading `heading` (rad counterclockwise from east) and
@@ -569,7 +586,13 @@ impl World {
             return;
         }
         // The view borrows only the rapier sets, so the controllers can be told in place.
-        let scene = scene_of(&self.physics, &self.vessels, &self.obstacles, &self.walls);
+        let scene = scene_of(
+            &self.physics,
+            &self.vessels,
+            &self.obstacles,
+            &self.obstacle_cells,
+            &self.walls,
+        );
         for (i, v) in self.vessels.iter_mut().enumerate() {
             if !v.controller.perceives() {
                 continue;
@@ -636,16 +659,22 @@ fn scene_of<'a>(
     physics: &'a PhysicsWorld,
     vessels: &[VesselBody],
     obstacles: &[ColliderHandle],
+    cells: &'a [Option<TerrainCells>],
     walls: &[ColliderHandle],
 ) -> SensorScene<'a> {
     let colliders = &physics.colliders;
+    let obstacle = |h: ColliderHandle| {
+        let c = &colliders[h];
+        Obstacle::new(c.shape(), *c.position())
+    };
     let obstacles = obstacles
         .iter()
-        .chain(walls)
-        .map(|&h| {
-            let c = &colliders[h];
-            Obstacle::new(c.shape(), *c.position())
+        .enumerate()
+        .map(|(i, &h)| match cells.get(i).and_then(Option::as_ref) {
+            Some(cells) => obstacle(h).with_cells(cells),
+            None => obstacle(h),
         })
+        .chain(walls.iter().map(|&h| obstacle(h)))
         .collect();
     let vessels = vessels
         .iter()

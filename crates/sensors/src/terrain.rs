@@ -1,0 +1,153 @@
+//! Ray casts against terrain heightfields that skip the cells a ray passes over.
+//!
+//! parry's heightfield cast walks every cell under the ray and tests its two triangles. A
+//! sonar ray dips a few degrees over a seabed tens of metres down: it is above almost every
+//! cell it crosses, and most of a sonar's time went into building and testing triangles it
+//! could not touch. [`TerrainCells`] keeps each cell's highest corner; the walk below is
+//! parry's, cell for cell, but tests a cell's triangles only where the ray comes within
+//! reach of that height. The triangles it does test are parry's own, tested by parry, in
+//! the same order, so the answer is parry's to the bit.
+
+use parry3d::math::Real;
+use parry3d::query::{Ray, RayCast};
+use parry3d::shape::HeightField;
+
+/// The highest corner of every cell of a heightfield, in its local frame (y up, scaled).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TerrainCells {
+    max: Vec<Real>,
+    ncols: usize,
+}
+
+impl TerrainCells {
+    /// The cell maxima of `field`.
+    pub fn new(field: &HeightField) -> Self {
+        let heights = field.heights();
+        let scale = field.scale().y;
+        let (nrows, ncols) = (field.nrows(), field.ncols());
+        let mut max = Vec::with_capacity(nrows * ncols);
+        for i in 0..nrows {
+            for j in 0..ncols {
+                let corners = [
+                    heights[(i, j)],
+                    heights[(i + 1, j)],
+                    heights[(i, j + 1)],
+                    heights[(i + 1, j + 1)],
+                ];
+                // The scale may be negative: take the extreme that ends up highest.
+                let top = corners
+                    .iter()
+                    .map(|&h| h * scale)
+                    .fold(Real::NEG_INFINITY, Real::max);
+                max.push(top);
+            }
+        }
+        Self { max, ncols }
+    }
+
+    /// Time of impact of the local-frame `ray` with `field` (whose cells these are), as
+    /// parry's [`RayCast::cast_local_ray`] of the heightfield gives it.
+    pub fn cast_local_ray(
+        &self,
+        field: &HeightField,
+        ray: &Ray,
+        max_time_of_impact: Real,
+        solid: bool,
+    ) -> Option<Real> {
+        let (min_t, max_t) = field.local_aabb().clip_ray_parameters(ray)?;
+        let max_t = max_t.min(max_time_of_impact);
+        let mut cell = field.cell_at_point(ray.point_at(min_t)).unwrap_or_else(|| {
+            // As parry: slight numerical errors put the entry point outside.
+            let i = if ray.origin.z > 0.0 {
+                field.nrows() - 1
+            } else {
+                0
+            };
+            let j = if ray.origin.x > 0.0 {
+                field.ncols() - 1
+            } else {
+                0
+            };
+            (i, j)
+        });
+        let mut enter = min_t;
+        // The first cell may come from the fallback above: its triangles are always tested.
+        let mut first = true;
+        loop {
+            // Where the ray leaves the cell's column (parry's next-cell step, computed first).
+            let (toi_x, right) = if ray.dir.x > 0.0 {
+                ((field.x_at(cell.1 + 1) - ray.origin.x) / ray.dir.x, true)
+            } else if ray.dir.x < 0.0 {
+                ((field.x_at(cell.1) - ray.origin.x) / ray.dir.x, false)
+            } else {
+                (Real::MAX, false)
+            };
+            let (toi_z, down) = if ray.dir.z > 0.0 {
+                ((field.z_at(cell.0 + 1) - ray.origin.z) / ray.dir.z, true)
+            } else if ray.dir.z < 0.0 {
+                ((field.z_at(cell.0) - ray.origin.z) / ray.dir.z, false)
+            } else {
+                (Real::MAX, false)
+            };
+            let exit = toi_x.min(toi_z).min(max_t);
+            if first || self.within_reach(cell, ray, enter, exit) {
+                let (a, b) = field.triangles_at(cell.0, cell.1);
+                let hit = |t: Option<parry3d::shape::Triangle>| {
+                    t.and_then(|t| t.cast_local_ray_and_get_normal(ray, max_time_of_impact, solid))
+                        .map(|i| i.time_of_impact)
+                };
+                match (hit(a), hit(b)) {
+                    (Some(x), Some(y)) => return Some(if x < y { x } else { y }),
+                    (Some(x), None) | (None, Some(x)) => return Some(x),
+                    (None, None) => {}
+                }
+            }
+            first = false;
+            if toi_x > max_t && toi_z > max_t {
+                return None;
+            }
+            if toi_x >= 0.0 && toi_x < toi_z {
+                enter = toi_x;
+                if right {
+                    cell.1 += 1;
+                } else if cell.1 > 0 {
+                    cell.1 -= 1;
+                } else {
+                    return None;
+                }
+            } else if toi_z >= 0.0 {
+                enter = toi_z;
+                if down {
+                    cell.0 += 1;
+                } else if cell.0 > 0 {
+                    cell.0 -= 1;
+                } else {
+                    return None;
+                }
+            } else {
+                return None;
+            }
+            if cell.0 >= field.nrows() || cell.1 >= field.ncols() {
+                return None;
+            }
+        }
+    }
+
+    /// Whether the ray, between the times `enter` and `exit` (widened by a margin for the
+    /// rounding of the cell walk), comes down to the highest corner of `cell` (plus a
+    /// margin): otherwise neither triangle of the cell, which lies in its column below that
+    /// height, can be hit.
+    fn within_reach(&self, cell: (usize, usize), ray: &Ray, enter: Real, exit: Real) -> bool {
+        let Some(&top) = self.max.get(cell.0 * self.ncols + cell.1) else {
+            return true;
+        };
+        // A reversed or undefined interval says nothing: test the cell.
+        if exit < enter || exit.is_nan() || enter.is_nan() {
+            return true;
+        }
+        let slack = 1e-3 * (1.0 + exit.abs());
+        let (a, b) = (enter - slack, exit + slack);
+        let low = (ray.origin.y + ray.dir.y * a).min(ray.origin.y + ray.dir.y * b);
+        low <= top + 1e-3 * (1.0 + top.abs())
+    }
+}
