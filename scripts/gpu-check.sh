@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The GPU ocean on a machine with a real GPU: builds with the `gpu` feature, runs the
 # CPU/GPU parity test, times the updates on both backends at 256² and 512² (3 cascades,
-# all fields) and prints a short table. Usage: scripts/gpu-check.sh
+# the fields physics reads; the GPU computes the stretch too) and prints a short table.
+# Usage: scripts/gpu-check.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d)}
