@@ -24,13 +24,6 @@ pub enum FieldPair {
 }
 
 impl FieldPair {
-    /// The four pairs of the surface geometry.
-    pub const GEOMETRY: [FieldPair; 4] = [
-        FieldPair::Displacement,
-        FieldPair::HeightShear,
-        FieldPair::Slope,
-        FieldPair::Stretch,
-    ];
     /// Every pair, in buffer order.
     pub const ALL: [FieldPair; 6] = [
         FieldPair::Displacement,

@@ -267,15 +267,31 @@ impl OceanField {
     #[inline]
     fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Read) {
         for iteration in 0..MAX_INVERSION_ITERATIONS {
-            let mut read = self.read(x0);
-            let (step, _) = newton_step(p, x0, &read);
-            x0 = [x0[0] + step[0], x0[1] + step[1]];
-            if converged(step) || iteration + 1 == MAX_INVERSION_ITERATIONS {
-                settle(&mut read, step);
+            let last = iteration + 1 == MAX_INVERSION_ITERATIONS;
+            if let Some((read, _)) = self.newton_iteration(p, &mut x0, last) {
                 return (x0, read);
             }
         }
         unreachable!("the last iteration returns")
+    }
+
+    /// One Newton step of the inversion of the world point `p`, moving the iterate `x0`:
+    /// the read, settled at the new iterate, and the inverse Jacobian once the step is below
+    /// [`INVERSION_TOLERANCE`] or this is the `last` one; `None` while it goes on.
+    #[inline(always)]
+    fn newton_iteration(
+        &self,
+        p: [f64; 2],
+        x0: &mut [f64; 2],
+        last: bool,
+    ) -> Option<(Read, [f64; 4])> {
+        let mut read = self.read(*x0);
+        let (step, inverse) = newton_step(p, *x0, &read);
+        *x0 = [x0[0] + step[0], x0[1] + step[1]];
+        (converged(step) || last).then(|| {
+            settle(&mut read, step);
+            (read, inverse)
+        })
     }
 }
 
@@ -476,16 +492,13 @@ impl OceanField {
                 if !active[j] {
                     continue;
                 }
-                let read = self.read(x0[j]);
-                let (step, inverse) = newton_step(points[j], x0[j], &read);
-                x0[j] = [x0[j][0] + step[0], x0[j][1] + step[1]];
-                if converged(step) || last {
-                    reads[j] = read;
-                    settle(&mut reads[j], step);
-                    active[j] = false;
-                    guesses[j] = Guess::at(points[j], x0[j], inverse);
-                } else {
-                    any = true;
+                match self.newton_iteration(points[j], &mut x0[j], last) {
+                    Some((read, inverse)) => {
+                        reads[j] = read;
+                        active[j] = false;
+                        guesses[j] = Guess::at(points[j], x0[j], inverse);
+                    }
+                    None => any = true,
                 }
             }
             if !any {

@@ -154,7 +154,6 @@ impl CpuSynthesis {
             |((cs, scratch), out): ((&CascadeSpectrum, &mut CascadeScratch), &mut CascadeField)| {
                 synthesize_cascade(cs, t, choppiness, velocity, fft, parallel, scratch, out)
             };
-        let cascades = spectrum.cascades.iter().zip(self.scratch.iter_mut());
         if parallel {
             spectrum
                 .cascades
@@ -163,7 +162,12 @@ impl CpuSynthesis {
                 .zip(field.cascades.par_iter_mut())
                 .for_each(run);
         } else {
-            cascades.zip(field.cascades.iter_mut()).for_each(run);
+            spectrum
+                .cascades
+                .iter()
+                .zip(self.scratch.iter_mut())
+                .zip(field.cascades.iter_mut())
+                .for_each(run);
         }
         field.time = t;
     }

@@ -15,8 +15,8 @@ pub enum BenchCommand {
     /// The 32-agent training scene (ocean, hull forces, rapier, sonar, radar,
     /// observations, rewards) under the waypoint autopilot.
     TrainScene(TrainSceneBench),
-    /// Ocean updates (3 cascades, the fields the queries read) on the CPU or the GPU: ms per update with and
-    /// without the readback physics needs, and the adapter.
+    /// Ocean updates (3 cascades, the fields the queries read) on the CPU or the GPU: ms per
+    /// update with and without the readback physics needs, and the adapter.
     Ocean(OceanBench),
 }
 
