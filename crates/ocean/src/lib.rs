@@ -48,6 +48,7 @@ pub mod gpu;
 mod ocean;
 mod ocean_spectrum;
 mod params;
+mod prefetch;
 pub mod spectrum;
 pub mod spreading;
 mod surface;

@@ -3,6 +3,7 @@
 use rustfft::num_complex::Complex32;
 
 use crate::field::{LANE_DISPLACEMENT, LANE_HEIGHT, LANE_SLOPE, LANE_VELOCITY};
+use crate::prefetch::prefetch;
 use crate::{CascadeField, FieldPair, OceanField, QueryNode};
 
 /// The water surface at one horizontal world point.
@@ -114,7 +115,7 @@ impl WaterSurface for FlatWater {
 
 /// Bilinear interpolation weights on a periodic grid: the four corner indices (x-major) and
 /// the fractional offsets.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Stencil {
     corners: [usize; 4],
     tx: f32,
@@ -235,6 +236,19 @@ impl OceanField {
         }
     }
 
+    /// [`OceanField::read`] through stencils already made, one per cascade in order.
+    #[inline]
+    fn read_stencils(&self, stencils: &[Stencil]) -> Read {
+        let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
+        for (c, st) in self.cascades.iter().zip(stencils) {
+            st.accumulate(&c.nodes, &mut value, &mut grad);
+        }
+        Read {
+            fields: value,
+            grad,
+        }
+    }
+
     /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
     pub fn displacement_at(&self, x0: f64, y0: f64) -> [f64; 2] {
         let mut d = [0.0f64; 2];
@@ -268,31 +282,32 @@ impl OceanField {
     fn invert_from(&self, p: [f64; 2], mut x0: [f64; 2]) -> ([f64; 2], Read) {
         for iteration in 0..MAX_INVERSION_ITERATIONS {
             let last = iteration + 1 == MAX_INVERSION_ITERATIONS;
-            if let Some((read, _)) = self.newton_iteration(p, &mut x0, last) {
+            let read = self.read(x0);
+            if let Some((read, _)) = newton_iteration(p, &mut x0, last, read) {
                 return (x0, read);
             }
         }
         unreachable!("the last iteration returns")
     }
+}
 
-    /// One Newton step of the inversion of the world point `p`, moving the iterate `x0`:
-    /// the read, settled at the new iterate, and the inverse Jacobian once the step is below
-    /// [`INVERSION_TOLERANCE`] or this is the `last` one; `None` while it goes on.
-    #[inline(always)]
-    fn newton_iteration(
-        &self,
-        p: [f64; 2],
-        x0: &mut [f64; 2],
-        last: bool,
-    ) -> Option<(Read, [f64; 4])> {
-        let mut read = self.read(*x0);
-        let (step, inverse) = newton_step(p, *x0, &read);
-        *x0 = [x0[0] + step[0], x0[1] + step[1]];
-        (converged(step) || last).then(|| {
-            settle(&mut read, step);
-            (read, inverse)
-        })
-    }
+/// One Newton step of the inversion of the world point `p` from the `read` at the iterate
+/// `x0`, moving `x0`: the read, settled at the new iterate, and the inverse Jacobian once
+/// the step is below [`INVERSION_TOLERANCE`] or this is the `last` one; `None` while it
+/// goes on.
+#[inline(always)]
+fn newton_iteration(
+    p: [f64; 2],
+    x0: &mut [f64; 2],
+    last: bool,
+    mut read: Read,
+) -> Option<(Read, [f64; 4])> {
+    let (step, inverse) = newton_step(p, *x0, &read);
+    *x0 = [x0[0] + step[0], x0[1] + step[1]];
+    (converged(step) || last).then(|| {
+        settle(&mut read, step);
+        (read, inverse)
+    })
 }
 
 /// The Newton step Δ toward the origin of the world point `p` from the iterate `x0`, with
@@ -483,6 +498,23 @@ impl OceanField {
         for j in 0..BATCH {
             x0[j] = guesses[j].origin(points[j]);
         }
+        // Every lane's first stencils, asked for at once: each Newton step is a chain of
+        // dependent reads, and the core's window holds only two or three lanes' worth of
+        // them, so without the hints most of the batch's cache misses would wait in turn.
+        // The stencils are kept for the first reads (up to STENCIL_CASCADES cascades).
+        let kept = self.cascades.len() <= STENCIL_CASCADES;
+        let mut first = [[Stencil::default(); STENCIL_CASCADES]; BATCH];
+        for (x0, first) in x0.iter().zip(&mut first) {
+            for (k, c) in self.cascades.iter().enumerate() {
+                let stencil = Stencil::new(c, x0[0], x0[1]);
+                for corner in stencil.corners {
+                    prefetch(&c.nodes[corner]);
+                }
+                if let Some(slot) = first.get_mut(k) {
+                    *slot = stencil;
+                }
+            }
+        }
         let mut reads = [Read::default(); BATCH];
         let mut active = [true; BATCH];
         for iteration in 0..MAX_INVERSION_ITERATIONS {
@@ -492,7 +524,12 @@ impl OceanField {
                 if !active[j] {
                     continue;
                 }
-                match self.newton_iteration(points[j], &mut x0[j], last) {
+                let read = if iteration == 0 && kept {
+                    self.read_stencils(&first[j][..self.cascades.len()])
+                } else {
+                    self.read(x0[j])
+                };
+                match newton_iteration(points[j], &mut x0[j], last, read) {
                     Some((read, inverse)) => {
                         reads[j] = read;
                         active[j] = false;
@@ -511,6 +548,10 @@ impl OceanField {
 
 /// Points inverted side by side in [`OceanField::invert_batch`].
 const BATCH: usize = 8;
+
+/// Most cascades whose first stencils [`OceanField::invert_batch`] keeps (more are made
+/// again for the first read).
+const STENCIL_CASCADES: usize = 4;
 
 /// The lanes and gradients of a read in f64.
 #[inline(always)]

@@ -84,6 +84,9 @@ fn a_vessel_driven_ashore_collides_and_does_not_tunnel() {
         weather: Default::default(),
         islands: vec![spec_island],
         recording: Default::default(),
+        collision_tolerance: aeolus_sim::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
+        regions: Vec::new(),
+        ccd: None,
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),
@@ -142,6 +145,9 @@ fn waypoints_on_land_are_rejected() {
         weather: Default::default(),
         islands: vec![island(2)],
         recording: Default::default(),
+        collision_tolerance: aeolus_sim::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
+        regions: Vec::new(),
+        ccd: None,
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),

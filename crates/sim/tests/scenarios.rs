@@ -109,4 +109,20 @@ fn bad_scenarios_name_the_key() {
     assert!(world_err(&fetch).contains("fetch"));
     let dt = base.replace("dt = 0.02", "dt = 0.5");
     assert!(world_err(&dt).contains("dt"));
+    let tolerance = base.replace("dt = 0.02", "dt = 0.02\ncollision_tolerance = 2.0");
+    assert!(
+        world_err(&tolerance).contains("collision_tolerance")
+            && world_err(&tolerance).contains("[0, 1] m")
+    );
+    let region = base.replace(
+        "dt = 0.02",
+        "dt = 0.02\nregions = [{ min = [0.0, 0.0], max = [0.0, 0.0] }]",
+    );
+    assert!(world_err(&region).contains("regions[0]"));
+    let unknown = base.replace(
+        "dt = 0.02",
+        "dt = 0.02\nregions = [{ min = [0.0, 0.0], max = [1.0, 1.0], size = 3 }]",
+    );
+    let err = parse_scenario(&unknown, "bad.toml").unwrap_err();
+    assert!(err.contains("size"), "{err}");
 }

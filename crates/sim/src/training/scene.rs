@@ -18,7 +18,9 @@ use crate::task::{
     ObservationInput, ObservationLayout, RewardInput, RewardTerms, observe, step_reward,
 };
 use crate::terrain::IslandSpec;
-use crate::world::{ControllerSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec, World};
+use crate::world::{
+    ControllerSpec, RegionSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec, World,
+};
 
 /// One agent's episode and sensors (the data; the task's functions are pure).
 #[derive(Clone, Debug)]
@@ -201,6 +203,19 @@ impl TrainingScene {
             islands,
             walls,
             weather: spec.weather,
+            collision_tolerance: spec.collision_tolerance,
+            ccd: None,
+            // The walled areas cannot reach each other: each is a rapier world of its own,
+            // all stepped in parallel.
+            regions: (0..areas)
+                .map(|a| {
+                    let o = area_origin(a, spec.grid, spec.area_size);
+                    RegionSpec {
+                        min: o.to_array(),
+                        max: (o + DVec2::splat(spec.area_size)).to_array(),
+                    }
+                })
+                .collect(),
             vessels: (0..n)
                 .map(|i| VesselEntry {
                     name: format!("agent{i}"),
@@ -459,10 +474,15 @@ impl TrainingScene {
         }
         batch.rewards.iter_mut().for_each(|r| *r = 0.0);
         let period = self.spec.decision_period;
+        let mut step_terms = Vec::with_capacity(n);
         for _ in 0..period {
             self.world.step();
-            for i in 0..n {
-                let terms = self.reward_terms(i);
+            // Pure functions of the state: every agent's at once.
+            (0..n)
+                .into_par_iter()
+                .map(|i| self.reward_terms(i))
+                .collect_into_vec(&mut step_terms);
+            for (i, &terms) in step_terms.iter().enumerate() {
                 batch.terms[i] += terms;
                 batch.rewards[i] += terms.reward as f32;
                 let agent = &mut self.agents[i];

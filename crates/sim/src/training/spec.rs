@@ -72,6 +72,9 @@ pub struct TrainingSpec {
     pub rewards: RewardParams,
     /// Hull force model parameters.
     pub hull_forces: HullForceParams,
+    /// How far, m, a vessel's collision shape may fall inside the convex hull of its hull
+    /// mesh (see [`crate::world::collision_hull`]). Default 0.02; allowed [0, 1] m.
+    pub collision_tolerance: f64,
 }
 
 impl Default for TrainingSpec {
@@ -106,6 +109,7 @@ impl Default for TrainingSpec {
             observation: ObservationSpec::default(),
             rewards: RewardParams::default(),
             hull_forces: HullForceParams::default(),
+            collision_tolerance: crate::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
         }
     }
 }

@@ -107,6 +107,21 @@ pub struct ScenarioSpec {
     /// clear noon.
     #[serde(default)]
     pub weather: aeolus_sensors::Weather,
+    /// How far, m, a vessel's collision shape may fall inside the convex hull of its hull
+    /// mesh (see [`crate::world::collision_hull`]). Default 0.02; allowed [0, 1] m (0 keeps
+    /// the full convex hull).
+    #[serde(default = "default_collision_tolerance")]
+    pub collision_tolerance: f64,
+    /// Physics regions: rectangles whose vessels are simulated in rapier worlds of their
+    /// own, stepped in parallel (see [`crate::world::region`]). Vessels in different
+    /// regions never collide, so each should be walled off. Default none: one world.
+    #[serde(default)]
+    pub regions: Vec<RegionSpec>,
+    /// rapier's continuous collision detection (sweeps of fast hulls against everything).
+    /// Default automatic: on where the fastest vessel at its top speed would cross half the
+    /// thinnest wall in one step (see [`crate::world::world::auto_ccd`]), off otherwise.
+    #[serde(default)]
+    pub ccd: Option<bool>,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
 }
@@ -130,6 +145,9 @@ impl ScenarioSpec {
             islands: Vec::new(),
             walls: Vec::new(),
             weather: Default::default(),
+            collision_tolerance: default_collision_tolerance(),
+            regions: Vec::new(),
+            ccd: None,
             vessels: vec![VesselEntry {
                 name: vessel.to_owned(),
                 vessel: vessel.into(),
@@ -146,6 +164,19 @@ fn default_dt() -> f64 {
 }
 fn default_duration() -> f64 {
     60.0
+}
+fn default_collision_tolerance() -> f64 {
+    super::collision_hull::DEFAULT_COLLISION_TOLERANCE
+}
+
+/// A physics region: the half-open rectangle [min, max) of the horizontal plane.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// South-west corner (east, north), m.
+    pub min: [f64; 2],
+    /// North-east corner (east, north), m.
+    pub max: [f64; 2],
 }
 
 /// A straight vertical wall from the seabed to `height` above the still-water level.

@@ -12,12 +12,14 @@ use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 use rayon::prelude::*;
 
+use super::collision_hull::collision_hull;
 use super::controller::{
     Autopilot, Constant, Controller, ControllerInput, ControllerSpec, External, Perception,
 };
 use super::policy_pilot::PolicyPilot;
+use super::region::{PhysicsRegion, region_of, transfer};
 use super::sea::Sea;
-use super::spec::{ScenarioSpec, SeaSpec};
+use super::spec::{ScenarioSpec, SeaSpec, WallSpec};
 use crate::terrain::{Heightmap, island_heights};
 
 /// Errors building a world: the message names the file, the key and what is allowed.
@@ -60,9 +62,13 @@ impl CollisionFlags {
 pub struct VesselBody {
     /// Name from the scenario.
     pub name: String,
+    /// Its physics region (an index into [`World::regions`]), whose rapier world holds its
+    /// body and collider.
+    pub region: usize,
     /// The rapier body.
     pub body: RigidBodyHandle,
-    /// Its collider (the convex hull of the hull mesh).
+    /// Its collider (the convex hull of the hull mesh, simplified within
+    /// [`ScenarioSpec::collision_tolerance`]).
     pub collider: ColliderHandle,
     /// Contacts during the last step.
     pub collision: CollisionFlags,
@@ -105,22 +111,28 @@ pub struct StepTimings {
 pub struct World {
     /// The scenario it was built from.
     pub spec: ScenarioSpec,
-    /// rapier's sets and pipelines, all public.
-    pub physics: PhysicsWorld,
+    /// The physics regions, each a rapier world: region 0 is the open sea, which also holds
+    /// every static collider (see [`PhysicsRegion`]); the others are the scenario's
+    /// `regions`, in order.
+    pub regions: Vec<PhysicsRegion>,
     /// The sea, shared by every vessel.
     pub sea: Sea,
     /// The wind (drives the sea's spectrum and the aerodynamic forces).
     pub wind: Wind,
     /// The vessels.
     pub vessels: Vec<VesselBody>,
-    /// The islands' heightmaps (their colliders are in `physics`).
+    /// The islands' heightmaps.
     pub terrain: Vec<Heightmap>,
-    /// The islands' heightfield colliders.
+    /// The islands' heightfield colliders in region 0 (copies of them are in the regions
+    /// they come near).
     pub obstacles: Vec<ColliderHandle>,
     /// The cell maxima of each of `obstacles` (for the sensors' ray casts).
     pub obstacle_cells: Vec<Option<TerrainCells>>,
-    /// The walls' colliders.
+    /// The walls' colliders in region 0.
     pub walls: Vec<ColliderHandle>,
+    /// How far, m, a vessel's body origin may go past the edge of its region before it moves
+    /// to another (the largest hull radius; see [`PhysicsRegion::keeps`]).
+    pub region_margin: f64,
     /// Simulation time, s.
     pub time: f64,
     /// Steps taken.
@@ -164,9 +176,22 @@ impl World {
             .map_err(|e| invalid("hull_forces", e.to_string()))?;
         let (sea, wind) =
             Sea::new(&spec.sea, spec.seed).map_err(|e| invalid("sea", e.to_string()))?;
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = Vec3::new(0.0, 0.0, -spec.hull_forces.gravity as f32);
-        physics.integration_parameters.dt = spec.dt as f32;
+        let gravity = spec.hull_forces.gravity;
+        let mut regions = vec![PhysicsRegion::new(None, gravity, spec.dt)];
+        for (k, r) in spec.regions.iter().enumerate() {
+            let (lo, hi) = (DVec2::from_array(r.min), DVec2::from_array(r.max));
+            if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+                return Err(invalid(
+                    format!("regions[{k}]"),
+                    format!(
+                        "min {:?}, max {:?}: allowed finite corners, min < max",
+                        r.min, r.max
+                    ),
+                ));
+            }
+            regions.push(PhysicsRegion::new(Some([lo, hi]), gravity, spec.dt));
+        }
+        let physics = &mut regions[0].physics;
         // Terrain: one fixed heightfield collider per island, on a flat seabed at the depth.
         let seabed = match &spec.sea {
             SeaSpec::Waves(p) => p.depth,
@@ -278,6 +303,12 @@ impl World {
         if spec.vessels.is_empty() {
             return Err(invalid("vessels", "at least one vessel is needed"));
         }
+        if !(0.0..=1.0).contains(&spec.collision_tolerance) {
+            return Err(invalid(
+                "collision_tolerance",
+                format!("{} m: allowed [0, 1] m", spec.collision_tolerance),
+            ));
+        }
         let mut vessels: Vec<VesselBody> = Vec::with_capacity(spec.vessels.len());
         for (i, entry) in spec.vessels.iter().enumerate() {
             if let Some(j) = spec.vessels[..i].iter().position(|o| o.name == entry.name) {
@@ -383,12 +414,15 @@ impl World {
                     inertia,
                 ))
                 .can_sleep(false)
-                .ccd_enabled(true)
                 .build();
+            let region = region_of(&regions, DVec2::new(s.x, s.y));
+            let physics = &mut regions[region].physics;
             let handle = physics.insert_body(body);
             let points: Vec<Vec3> = vessel.mesh.vertices.iter().map(|v| v.as_vec3()).collect();
-            let collider = ColliderBuilder::convex_hull(&points)
-                .ok_or_else(|| invalid(key("vessel"), "its hull has no convex hull (flat mesh?)"))?
+            let no_hull = || invalid(key("vessel"), "its hull has no convex hull (flat mesh?)");
+            let vertices = collision_hull(&points, spec.collision_tolerance).ok_or_else(no_hull)?;
+            let collider = ColliderBuilder::convex_hull(&vertices)
+                .ok_or_else(no_hull)?
                 .density(0.0)
                 .active_events(ActiveEvents::COLLISION_EVENTS)
                 .build();
@@ -444,6 +478,7 @@ impl World {
             vessels.push(VesselBody {
                 radius: radius_about_cog,
                 name: entry.name.clone(),
+                region,
                 body: handle,
                 collider,
                 collision: CollisionFlags::default(),
@@ -454,9 +489,35 @@ impl World {
                 last_action: Action::default(),
             });
         }
+        // Continuous collision detection, where a step could carry a hull through a wall.
+        let fastest = vessels
+            .iter()
+            .map(|v| v.vessel.spec.max_speed)
+            .fold(0.0, f64::max);
+        let ccd = spec
+            .ccd
+            .unwrap_or_else(|| auto_ccd(fastest, spec.dt, &spec.walls));
+        for r in &mut regions {
+            r.physics.integration_parameters.max_ccd_substeps = usize::from(ccd);
+        }
+        for v in &vessels {
+            regions[v.region].physics.bodies[v.body].enable_ccd(ccd);
+        }
+        // Each region gets a copy of the static colliders that come within reach of a vessel
+        // it holds: one whose body origin is at most `region_margin` outside it.
+        let region_margin = vessels.iter().map(|v| v.radius).fold(0.0, f64::max);
+        let reach = 2.0 * region_margin + 10.0;
+        let (open, rest) = regions.split_first_mut().expect("region 0 exists");
+        for &h in obstacles.iter().chain(&walls) {
+            let c = &open.physics.colliders[h];
+            let aabb = c.compute_aabb();
+            for r in rest.iter_mut().filter(|r| r.near(&aabb, reach)) {
+                r.physics.insert_collider(c.clone(), None);
+            }
+        }
         Ok(Self {
             spec: spec.clone(),
-            physics,
+            regions,
             sea,
             wind,
             vessels,
@@ -464,6 +525,7 @@ impl World {
             obstacles,
             obstacle_cells,
             walls,
+            region_margin,
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
@@ -472,7 +534,8 @@ impl World {
 
     /// The kinematic state of vessel `i`, f64, world frame.
     pub fn body_state(&self, i: usize) -> BodyState {
-        state_of(&self.physics, &self.vessels[i])
+        let v = &self.vessels[i];
+        state_of(&self.regions[v.region].physics, v)
     }
 
     /// Height of the terrain at (x, y), m (negative under water): the highest island there,
@@ -503,7 +566,7 @@ impl World {
     pub fn sensor_scene(&self, walls: bool) -> SensorScene<'_> {
         let shown: &[ColliderHandle] = if walls { &self.walls } else { &[] };
         scene_of(
-            &self.physics,
+            &self.regions,
             &self.vessels,
             &self.obstacles,
             &self.obstacle_cells,
@@ -515,9 +578,10 @@ impl World {
     /// forward speed `speed` (m/s), upright at height `z` of its body origin, without
     /// rotation; its thrusters are reset. For episode resets.
     pub fn place_vessel(&mut self, i: usize, x: f64, y: f64, z: f64, heading: f64, speed: f64) {
+        self.move_to_region(i, region_of(&self.regions, DVec2::new(x, y)));
         let v = &mut self.vessels[i];
         let rotation = Quat::from_rotation_z(heading as f32);
-        let body = &mut self.physics.bodies[v.body];
+        let body = &mut self.regions[v.region].physics.bodies[v.body];
         body.set_position(
             Pose::from_parts(Vec3::new(x as f32, y as f32, z as f32), rotation),
             true,
@@ -546,7 +610,7 @@ impl World {
         self.perceive(dt);
         // Vessels are independent within a step: their forces are computed in parallel on the
         // current rayon pool (one scratch per worker), each from its own state, so the result
-        // does not depend on the thread count. rapier's bodies are then updated in order.
+        // does not depend on the thread count.
         let states: Vec<BodyState> = (0..self.vessels.len())
             .map(|i| self.body_state(i))
             .collect();
@@ -555,22 +619,29 @@ impl World {
             .vessels
             .par_iter_mut()
             .zip(states.par_iter())
-            .map_init(HullForces::new, |forces, (v, state)| {
-                vessel_step(v, state, sea, wind, params, dt, forces)
+            .map(|(v, state)| {
+                HULL_FORCES
+                    .with_borrow_mut(|forces| vessel_step(v, state, sea, wind, params, dt, forces))
             })
             .collect();
-        for (v, total) in self.vessels.iter().zip(totals) {
-            // Applied as impulses, changing the velocities before rapier moves the bodies:
-            // that is symplectic Euler. As persistent forces (`add_force`) rapier's position
-            // update used the old velocity, an explicit Euler step whose energy grows by
-            // (ω·Δt)² a step: a floating barge's heave doubled in amplitude every few cycles.
-            let body = &mut self.physics.bodies[v.body];
-            body.apply_impulse((total.force * dt).as_vec3(), true);
-            body.apply_torque_impulse((total.torque * dt).as_vec3(), true);
-        }
         let vessels_done = clock.elapsed().as_secs_f64();
-        self.physics.step();
-        self.update_collisions();
+        // The regions are independent too: each applies its vessels' wrenches and steps its
+        // rapier world in parallel with the others.
+        let mut groups: Vec<Vec<(&mut VesselBody, aeolus_hull::Wrench)>> =
+            self.regions.iter().map(|_| Vec::new()).collect();
+        for (v, total) in self.vessels.iter_mut().zip(totals) {
+            groups[v.region].push((v, total));
+        }
+        self.regions
+            .par_iter_mut()
+            .zip(groups.into_par_iter())
+            .for_each(|(region, mut group)| step_region(&mut region.physics, &mut group, dt));
+        for i in 0..self.vessels.len() {
+            let p = self.body_state(i).position.truncate();
+            if !self.regions[self.vessels[i].region].keeps(p, self.region_margin) {
+                self.move_to_region(i, region_of(&self.regions, p));
+            }
+        }
         let physics_done = clock.elapsed().as_secs_f64();
         self.timings.sea_s += sea_done;
         self.timings.vessels_s += vessels_done - sea_done;
@@ -587,7 +658,7 @@ impl World {
         }
         // The view borrows only the rapier sets, so the controllers can be told in place.
         let scene = scene_of(
-            &self.physics,
+            &self.regions,
             &self.vessels,
             &self.obstacles,
             &self.obstacle_cells,
@@ -609,28 +680,85 @@ impl World {
         }
     }
 
-    /// Sets each vessel's collision flags from the narrow phase's active contacts.
-    fn update_collisions(&mut self) {
-        for i in 0..self.vessels.len() {
-            let mine = self.vessels[i].collider;
-            let mut flags = CollisionFlags::default();
-            for pair in self.physics.narrow_phase.contact_pairs_with(mine) {
-                if !pair.has_any_active_contact() {
-                    continue;
-                }
-                let other = if pair.collider1 == mine {
-                    pair.collider2
-                } else {
-                    pair.collider1
-                };
-                if self.vessels.iter().any(|v| v.collider == other) {
-                    flags.vessel = true;
-                } else {
-                    flags.terrain = true;
-                }
-            }
-            self.vessels[i].collision = flags;
+    /// Moves vessel `i` into region `to`'s rapier world, if it is not there.
+    fn move_to_region(&mut self, i: usize, to: usize) {
+        let v = &mut self.vessels[i];
+        if v.region == to {
+            return;
         }
+        let (from, into) = if v.region < to {
+            let (a, b) = self.regions.split_at_mut(to);
+            (&mut a[v.region].physics, &mut b[0].physics)
+        } else {
+            let (a, b) = self.regions.split_at_mut(v.region);
+            (&mut b[0].physics, &mut a[to].physics)
+        };
+        (v.body, v.collider) = transfer(from, into, v.body, v.collider);
+        v.region = to;
+    }
+}
+
+/// Whether [`ScenarioSpec::ccd`] left automatic turns continuous collision detection on:
+/// when the fastest vessel, at its top speed `fastest` (m/s), moves more than half the
+/// thinnest of `walls` (or 0.5 m without walls) in a step of `dt` s.
+///
+/// Below that a hull cannot cross a wall's mid-plane in one step, so the contact pushes it
+/// back out on the side it came from; terrain is a surface over solid ground, and hulls are
+/// metres across. (rapier 0.36 recomputes the mass properties of every fast convex hull at
+/// every step of its sweeps, which at the default Δt cost as much as the rest of the
+/// training scene's rigid-body step.)
+pub fn auto_ccd(fastest: f64, dt: f64, walls: &[WallSpec]) -> bool {
+    let thinnest = walls.iter().map(|w| w.thickness).fold(1.0, f64::min);
+    fastest * dt > 0.5 * thinnest
+}
+
+thread_local! {
+    /// Each worker's hull-force scratch, kept warm from step to step.
+    static HULL_FORCES: std::cell::RefCell<HullForces> = std::cell::RefCell::new(HullForces::new());
+}
+
+/// One region's step: its vessels' wrenches applied to their bodies, its rapier step, and
+/// the vessels' collision flags. A region of static colliders alone is left as it is.
+fn step_region(
+    physics: &mut PhysicsWorld,
+    group: &mut [(&mut VesselBody, aeolus_hull::Wrench)],
+    dt: f64,
+) {
+    if group.is_empty() {
+        return;
+    }
+    for (v, total) in group.iter() {
+        // Applied as impulses, changing the velocities before rapier moves the bodies:
+        // that is symplectic Euler. As persistent forces (`add_force`) rapier's position
+        // update used the old velocity, an explicit Euler step whose energy grows by
+        // (ω·Δt)² a step: a floating barge's heave doubled in amplitude every few cycles.
+        let body = &mut physics.bodies[v.body];
+        body.apply_impulse((total.force * dt).as_vec3(), true);
+        body.apply_torque_impulse((total.torque * dt).as_vec3(), true);
+    }
+    physics.step();
+    // Collision flags from the narrow phase's active contacts; handles are per rapier
+    // world, so a vessel's partner is a vessel if it is one of this region's.
+    let hulls: Vec<ColliderHandle> = group.iter().map(|(v, _)| v.collider).collect();
+    for (v, _) in group.iter_mut() {
+        let mine = v.collider;
+        let mut flags = CollisionFlags::default();
+        for pair in physics.narrow_phase.contact_pairs_with(mine) {
+            if !pair.has_any_active_contact() {
+                continue;
+            }
+            let other = if pair.collider1 == mine {
+                pair.collider2
+            } else {
+                pair.collider1
+            };
+            if hulls.contains(&other) {
+                flags.vessel = true;
+            } else {
+                flags.terrain = true;
+            }
+        }
+        v.collision = flags;
     }
 }
 
@@ -656,13 +784,13 @@ fn state_of(physics: &PhysicsWorld, v: &VesselBody) -> BodyState {
 /// borrowing only the rapier sets (the vessels' data is copied in), so that the vessels
 /// can be updated while it lives.
 fn scene_of<'a>(
-    physics: &'a PhysicsWorld,
+    regions: &'a [PhysicsRegion],
     vessels: &[VesselBody],
     obstacles: &[ColliderHandle],
     cells: &'a [Option<TerrainCells>],
     walls: &[ColliderHandle],
 ) -> SensorScene<'a> {
-    let colliders = &physics.colliders;
+    let colliders = &regions[0].physics.colliders;
     let obstacle = |h: ColliderHandle| {
         let c = &colliders[h];
         Obstacle::new(c.shape(), *c.position())
@@ -679,7 +807,8 @@ fn scene_of<'a>(
     let vessels = vessels
         .iter()
         .map(|v| {
-            let c = &colliders[v.collider];
+            let physics = &regions[v.region].physics;
+            let c = &physics.colliders[v.collider];
             let s = state_of(physics, v);
             let forward = s.orientation * DVec3::X;
             VesselTarget {
