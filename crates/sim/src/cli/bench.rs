@@ -124,6 +124,7 @@ fn train_scene(b: TrainSceneBench) -> Result<(), String> {
     let (scene, wall) = run_scene(&args, false)?;
     let physics_steps = b.steps * scene.spec.decision_period as u64;
     let t = &scene.world.timings;
+    let per_step = |s: f64| 1e3 * s / physics_steps as f64;
     let report = serde_json::json!({
         "agents": scene.len(),
         "decision_steps": b.steps,
@@ -134,11 +135,14 @@ fn train_scene(b: TrainSceneBench) -> Result<(), String> {
         "wall_s": wall,
         "agent_steps_per_s": (physics_steps * scene.len() as u64) as f64 / wall,
         "real_time_factor": physics_steps as f64 * scene.spec.dt / wall,
+        // The sea's synthesis runs beside the sensors at each decision boundary: `sensors`
+        // is the wall time of the two together, `sea` the synthesis' own.
         "stage_ms_per_physics_step": {
-            "sea": 1e3 * t.sea_s / physics_steps as f64,
-            "vessels": 1e3 * t.vessels_s / physics_steps as f64,
-            "rapier": 1e3 * t.physics_s / physics_steps as f64,
-            "sensors_rewards_observations": 1e3 * (wall - t.sea_s - t.vessels_s - t.physics_s) / physics_steps as f64,
+            "sea": per_step(t.sea_s),
+            "vessels": per_step(t.vessels_s),
+            "rapier": per_step(t.physics_s),
+            "sensors": per_step(scene.sense_s),
+            "rewards_observations": per_step(wall - t.vessels_s - t.physics_s - scene.sense_s),
         },
         "peak_rss_mb": peak_rss().map(|b| b as f64 / 1048576.0),
     });

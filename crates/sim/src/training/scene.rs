@@ -119,6 +119,10 @@ pub struct TrainingScene {
     pub max_speed: f64,
     /// Height of the body origin at the still-water equilibrium, m (for resets).
     rest_z: f64,
+    /// Wall-clock seconds spent sensing, summed over decisions: the sonar, radar and camera
+    /// of every agent, with the sea's next synthesis running beside them (whose own time is
+    /// in the world's [`crate::world::StepTimings::sea_s`]).
+    pub sense_s: f64,
 }
 
 /// Lower-left corner of area `a` of a `grid`-wide grid of `size` m areas centred on the
@@ -294,6 +298,7 @@ impl TrainingScene {
             max_steps,
             max_speed,
             rest_z,
+            sense_s: 0.0,
         };
         for i in 0..n {
             scene.new_waypoint(i);
@@ -353,42 +358,54 @@ impl TrainingScene {
     /// Runs the sensors of every agent over `dt` seconds (the sonar when its ping is due,
     /// or for every agent with `force`).
     fn sense(&mut self, force: bool, dt: f64) {
-        let scene = self.world.sensor_scene(self.spec.sensors_see_walls);
+        let clock = std::time::Instant::now();
+        let (scene, sea, now) = self.world.sensor_scene_and_sea(self.spec.sensors_see_walls);
         let (sonar, radar) = (&self.spec.sonar, &self.spec.radar);
         let (camera, detector, weather) =
             (&self.spec.camera, &self.spec.detector, &self.spec.weather);
-        self.agents
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, agent)| {
-                agent.since_ping += dt;
-                if force || agent.since_ping >= sonar.ping_interval - 1e-9 {
-                    let me = &scene.vessels[i];
-                    sonar_scan(sonar, &scene, me.position, me.heading, &mut agent.sonar);
-                    agent.since_ping = 0.0;
-                }
-                radar_step(radar, &mut agent.radar, &scene, i, dt);
-                if let Some(camera) = camera {
-                    let me = &scene.vessels[i];
-                    let pose = CameraPose::mounted(camera, me.position, me.heading);
-                    visible_vessels(camera, &pose, &scene, i, &mut agent.visible);
-                    detector.detect(
-                        camera,
-                        weather,
-                        &agent.visible,
-                        &mut agent.detector_rng,
-                        &mut agent.detections,
-                    );
-                    fuse_detections(
-                        camera,
-                        &pose,
-                        &agent.detections,
-                        &scene,
-                        i,
-                        &mut agent.radar,
-                    );
-                }
-            });
+        let agents = &mut self.agents;
+        // The sea's next synthesis, due at the start of the next step whatever the sensors
+        // see, fills the gaps the agents' uneven sensing leaves.
+        let (sea_s, ()) = rayon::join(
+            || {
+                let clock = std::time::Instant::now();
+                sea.update(now);
+                clock.elapsed().as_secs_f64()
+            },
+            || {
+                agents.par_iter_mut().enumerate().for_each(|(i, agent)| {
+                    agent.since_ping += dt;
+                    if force || agent.since_ping >= sonar.ping_interval - 1e-9 {
+                        let me = &scene.vessels[i];
+                        sonar_scan(sonar, &scene, me.position, me.heading, &mut agent.sonar);
+                        agent.since_ping = 0.0;
+                    }
+                    radar_step(radar, &mut agent.radar, &scene, i, dt);
+                    if let Some(camera) = camera {
+                        let me = &scene.vessels[i];
+                        let pose = CameraPose::mounted(camera, me.position, me.heading);
+                        visible_vessels(camera, &pose, &scene, i, &mut agent.visible);
+                        detector.detect(
+                            camera,
+                            weather,
+                            &agent.visible,
+                            &mut agent.detector_rng,
+                            &mut agent.detections,
+                        );
+                        fuse_detections(
+                            camera,
+                            &pose,
+                            &agent.detections,
+                            &scene,
+                            i,
+                            &mut agent.radar,
+                        );
+                    }
+                })
+            },
+        );
+        self.world.timings.sea_s += sea_s;
+        self.sense_s += clock.elapsed().as_secs_f64();
     }
 
     /// The reward input of agent `i` now.
@@ -454,7 +471,14 @@ impl TrainingScene {
     /// agent i. Runs `decision_period` physics steps, the sensors and the rewards, ends and
     /// restarts finished episodes, and fills `batch`. A NaN or out-of-range action is an
     /// error naming the agent; nothing is stepped then.
+    ///
+    /// Runs on the current rayon pool; called from outside one, the whole step moves onto
+    /// the global pool (one hand-over, not one per parallel stage).
     pub fn step(&mut self, actions: &[[f64; 2]], batch: &mut StepBatch) -> Result<(), String> {
+        rayon::scope(|_| self.step_on_pool(actions, batch))
+    }
+
+    fn step_on_pool(&mut self, actions: &[[f64; 2]], batch: &mut StepBatch) -> Result<(), String> {
         let n = self.len();
         if actions.len() != n {
             return Err(format!(

@@ -574,6 +574,21 @@ impl World {
         )
     }
 
+    /// [`World::sensor_scene`] and, beside it, the sea and the time: the next step's
+    /// synthesis (`sea.update(time)`, which that step would run first) can then run while
+    /// the sensors cast, as neither touches what the other reads.
+    pub fn sensor_scene_and_sea(&mut self, walls: bool) -> (SensorScene<'_>, &mut Sea, f64) {
+        let shown: &[ColliderHandle] = if walls { &self.walls } else { &[] };
+        let scene = scene_of(
+            &self.regions,
+            &self.vessels,
+            &self.obstacles,
+            &self.obstacle_cells,
+            shown,
+        );
+        (scene, &mut self.sea, self.time)
+    }
+
     /// Moves vessel `i` to (x, y) with heading `heading` (rad counterclockwise from east) and
     /// forward speed `speed` (m/s), upright at height `z` of its body origin, without
     /// rotation; its thrusters are reset. For episode resets.
@@ -602,7 +617,16 @@ impl World {
 
     /// One step of Δt: the sea advances, every vessel gets its hull wrench and thrust, and
     /// rapier integrates.
+    ///
+    /// Runs on the current rayon pool; called from outside one, the whole step moves onto
+    /// the global pool. A thread that is not a worker hands each parallel stage over to the
+    /// pool and sleeps until it is done, so one hand-over a step spares a wake-up of each
+    /// side for every stage.
     pub fn step(&mut self) {
+        rayon::scope(|_| self.step_on_pool());
+    }
+
+    fn step_on_pool(&mut self) {
         let dt = self.spec.dt;
         let clock = std::time::Instant::now();
         self.sea.update(self.time);
