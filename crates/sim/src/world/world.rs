@@ -650,7 +650,8 @@ impl World {
             .collect();
         let vessels_done = clock.elapsed().as_secs_f64();
         // The regions are independent too: each applies its vessels' wrenches and steps its
-        // rapier world in parallel with the others.
+        // rapier world in parallel with the others, each a task of its own (a region whose
+        // vessels are aground costs several times one whose vessels are afloat).
         let mut groups: Vec<Vec<(&mut VesselBody, aeolus_hull::Wrench)>> =
             self.regions.iter().map(|_| Vec::new()).collect();
         for (v, total) in self.vessels.iter_mut().zip(totals) {
@@ -659,6 +660,7 @@ impl World {
         self.regions
             .par_iter_mut()
             .zip(groups.into_par_iter())
+            .with_max_len(1)
             .for_each(|(region, mut group)| step_region(&mut region.physics, &mut group, dt));
         for i in 0..self.vessels.len() {
             let p = self.body_state(i).position.truncate();
