@@ -5,19 +5,28 @@
 //! cell it crosses, and most of a sonar's time went into building and testing triangles it
 //! could not touch. [`TerrainCells`] keeps each cell's highest corner; the walk below is
 //! parry's, cell for cell, but tests a cell's triangles only where the ray comes within
-//! reach of that height. The triangles it does test are parry's own, tested by parry, in
-//! the same order, so the answer is parry's to the bit.
+//! reach of that height, and crosses a whole block of 8 × 8 cells at once where the ray
+//! stays above the block's highest corner. The triangles it does test are parry's own,
+//! tested by parry, in the same order, so the answer is parry's to the bit.
 
 use parry3d::math::Real;
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::HeightField;
 
-/// The highest corner of every cell of a heightfield, in its local frame (y up, scaled).
+/// The highest corner of every cell of a heightfield, and of every block of
+/// [`BLOCK`] × [`BLOCK`] cells, in its local frame (y up, scaled).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TerrainCells {
     max: Vec<Real>,
+    nrows: usize,
     ncols: usize,
+    blocks: Vec<Real>,
+    block_cols: usize,
 }
+
+/// Cells per side of a block: a sonar ray over open water crosses a block in one step
+/// instead of up to fifteen.
+pub const BLOCK: usize = 8;
 
 impl TerrainCells {
     /// The cell maxima of `field`.
@@ -42,7 +51,21 @@ impl TerrainCells {
                 max.push(top);
             }
         }
-        Self { max, ncols }
+        let (block_rows, block_cols) = (nrows.div_ceil(BLOCK), ncols.div_ceil(BLOCK));
+        let mut blocks = vec![Real::NEG_INFINITY; block_rows * block_cols];
+        for i in 0..nrows {
+            for j in 0..ncols {
+                let b = &mut blocks[(i / BLOCK) * block_cols + j / BLOCK];
+                *b = b.max(max[i * ncols + j]);
+            }
+        }
+        Self {
+            max,
+            nrows,
+            ncols,
+            blocks,
+            block_cols,
+        }
     }
 
     /// Time of impact of the local-frame `ray` with `field` (whose cells these are), as
@@ -73,7 +96,22 @@ impl TerrainCells {
         let mut enter = min_t;
         // The first cell may come from the fallback above: its triangles are always tested.
         let mut first = true;
+        // The block last found within the ray's reach (its cells are walked one by one).
+        let mut reached = usize::MAX;
         loop {
+            if !first {
+                let block = (cell.0 / BLOCK) * self.block_cols + cell.1 / BLOCK;
+                if block != reached {
+                    match self.cross_block(field, ray, cell, enter, max_t) {
+                        Crossing::InReach => reached = block,
+                        Crossing::To(next, at) => {
+                            (cell, enter) = (next, at);
+                            continue;
+                        }
+                        Crossing::Out => return None,
+                    }
+                }
+            }
             // Where the ray leaves the cell's column (parry's next-cell step, computed first).
             let (toi_x, right) = if ray.dir.x > 0.0 {
                 ((field.x_at(cell.1 + 1) - ray.origin.x) / ray.dir.x, true)
@@ -133,6 +171,98 @@ impl TerrainCells {
         }
     }
 
+    /// Whether the ray, from `enter` on, comes within reach of the block holding `cell`
+    /// before it leaves the block (or reaches `max_t`); if not, the cell it enters next
+    /// and when, or `Out` where it leaves the field or ends first.
+    ///
+    /// The next cell is found as parry's walk finds it: the face crossed is the one whose
+    /// crossing time is the smaller (x on a tie, as parry), and the cell along that face is
+    /// the one under the crossing point, kept within the block's strip against rounding.
+    fn cross_block(
+        &self,
+        field: &HeightField,
+        ray: &Ray,
+        cell: (usize, usize),
+        enter: Real,
+        max_t: Real,
+    ) -> Crossing {
+        let (bi, bj) = (cell.0 / BLOCK, cell.1 / BLOCK);
+        let (i0, i1) = (bi * BLOCK, ((bi + 1) * BLOCK).min(self.nrows));
+        let (j0, j1) = (bj * BLOCK, ((bj + 1) * BLOCK).min(self.ncols));
+        let (toi_x, right) = if ray.dir.x > 0.0 {
+            ((field.x_at(j1) - ray.origin.x) / ray.dir.x, true)
+        } else if ray.dir.x < 0.0 {
+            ((field.x_at(j0) - ray.origin.x) / ray.dir.x, false)
+        } else {
+            (Real::MAX, false)
+        };
+        let (toi_z, down) = if ray.dir.z > 0.0 {
+            ((field.z_at(i1) - ray.origin.z) / ray.dir.z, true)
+        } else if ray.dir.z < 0.0 {
+            ((field.z_at(i0) - ray.origin.z) / ray.dir.z, false)
+        } else {
+            (Real::MAX, false)
+        };
+        let exit = toi_x.min(toi_z).min(max_t);
+        let top = self.blocks[bi * self.block_cols + bj];
+        if reaches(top, ray, enter, exit) {
+            return Crossing::InReach;
+        }
+        if toi_x > max_t && toi_z > max_t {
+            return Crossing::Out;
+        }
+        // The index along a face of the point where the ray crosses it at `t`.
+        let along = |t: Real, origin: Real, dir: Real, start: Real, size: Real, lo, hi| {
+            let u = ((origin + dir * t - start) / size).floor();
+            (u.max(lo as Real) as usize).clamp(lo, hi - 1)
+        };
+        if toi_x >= 0.0 && toi_x < toi_z {
+            let j = if right {
+                j1
+            } else if j0 > 0 {
+                j0 - 1
+            } else {
+                return Crossing::Out;
+            };
+            let i = along(
+                toi_x,
+                ray.origin.z,
+                ray.dir.z,
+                field.z_at(0),
+                field.cell_height(),
+                i0,
+                i1,
+            );
+            if j >= self.ncols {
+                return Crossing::Out;
+            }
+            Crossing::To((i, j), toi_x)
+        } else if toi_z >= 0.0 {
+            let i = if down {
+                i1
+            } else if i0 > 0 {
+                i0 - 1
+            } else {
+                return Crossing::Out;
+            };
+            let j = along(
+                toi_z,
+                ray.origin.x,
+                ray.dir.x,
+                field.x_at(0),
+                field.cell_width(),
+                j0,
+                j1,
+            );
+            if i >= self.nrows {
+                return Crossing::Out;
+            }
+            Crossing::To((i, j), toi_z)
+        } else {
+            Crossing::Out
+        }
+    }
+
     /// Whether the ray, between the times `enter` and `exit` (widened by a margin for the
     /// rounding of the cell walk), comes down to the highest corner of `cell` (plus a
     /// margin): otherwise neither triangle of the cell, which lies in its column below that
@@ -141,13 +271,29 @@ impl TerrainCells {
         let Some(&top) = self.max.get(cell.0 * self.ncols + cell.1) else {
             return true;
         };
-        // A reversed or undefined interval says nothing: test the cell.
-        if exit < enter || exit.is_nan() || enter.is_nan() {
-            return true;
-        }
-        let slack = 1e-3 * (1.0 + exit.abs());
-        let (a, b) = (enter - slack, exit + slack);
-        let low = (ray.origin.y + ray.dir.y * a).min(ray.origin.y + ray.dir.y * b);
-        low <= top + 1e-3 * (1.0 + top.abs())
+        reaches(top, ray, enter, exit)
     }
+}
+
+/// What a ray does at a block (see [`TerrainCells::cross_block`]).
+enum Crossing {
+    /// It comes within reach of the block's terrain: walk its cells.
+    InReach,
+    /// It passes over the block into this cell at this time.
+    To((usize, usize), Real),
+    /// It leaves the field, or ends, over the block.
+    Out,
+}
+
+/// Whether the ray, between the times `enter` and `exit` (widened by a margin for the
+/// rounding of the walk), comes down to `top` (plus a margin).
+fn reaches(top: Real, ray: &Ray, enter: Real, exit: Real) -> bool {
+    // A reversed or undefined interval says nothing: test the cells.
+    if exit < enter || exit.is_nan() || enter.is_nan() {
+        return true;
+    }
+    let slack = 1e-3 * (1.0 + exit.abs());
+    let (a, b) = (enter - slack, exit + slack);
+    let low = (ray.origin.y + ray.dir.y * a).min(ray.origin.y + ray.dir.y * b);
+    low <= top + 1e-3 * (1.0 + top.abs())
 }

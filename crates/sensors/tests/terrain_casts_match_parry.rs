@@ -32,8 +32,15 @@ fn island(n: usize, rng: &mut ChaCha8Rng) -> (HeightField, Pose) {
 
 #[test]
 fn cell_skipping_casts_equal_parry_casts() {
+    // 96 cells a side (whole blocks of 8) and 132 (a partial block at the far edges).
+    for n in [97, 133] {
+        casts_equal_parry_casts(n);
+    }
+}
+
+fn casts_equal_parry_casts(n: usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let (field, pose) = island(97, &mut rng);
+    let (field, pose) = island(n, &mut rng);
     let cells = TerrainCells::new(&field);
     let (mut hits, mut rays) = (0, 0);
     for k in 0..20_000 {
@@ -64,7 +71,7 @@ fn cell_skipping_casts_equal_parry_casts() {
         let max = rng.random_range(20.0..300.0);
         let expected = field.cast_ray(&pose, &ray, max, true);
         let got = cells.cast_local_ray(&field, &ray.inverse_transform_by(&pose), max, true);
-        assert_eq!(got, expected, "ray {k}: {ray:?}, max {max}");
+        assert_eq!(got, expected, "grid {n}, ray {k}: {ray:?}, max {max}");
         rays += 1;
         hits += usize::from(expected.is_some());
     }
