@@ -59,6 +59,28 @@ fn states(spec: &ScenarioSpec, steps: usize) -> (World, Vec<[f64; 9]>) {
     (world, out)
 }
 
+/// Drives vessel 0 of `world` for `steps`: whether it touched terrain or a wall, and the
+/// furthest east its origin went, m.
+fn drive_east(world: &mut World, steps: usize) -> (bool, f64) {
+    let (mut touched, mut furthest) = (false, f64::NEG_INFINITY);
+    for _ in 0..steps {
+        world.step();
+        touched |= world.vessels[0].collision.terrain;
+        furthest = furthest.max(world.body_state(0).position.x);
+    }
+    (touched, furthest)
+}
+
+/// A 1 m wall along x = 200 m, from y = −100 to 100 m.
+fn east_wall() -> WallSpec {
+    WallSpec {
+        from: [200.0, -100.0],
+        to: [200.0, 100.0],
+        height: 3.0,
+        thickness: 1.0,
+    }
+}
+
 fn halves() -> Vec<RegionSpec> {
     vec![
         RegionSpec {
@@ -121,12 +143,7 @@ fn a_region_s_vessels_hit_the_walls_at_its_border() {
     // A wall along the east edge of a region, a boat driven into it at full thrust.
     let spec = ScenarioSpec {
         sea: SeaSpec::default(),
-        walls: vec![WallSpec {
-            from: [200.0, -100.0],
-            to: [200.0, 100.0],
-            height: 3.0,
-            thickness: 1.0,
-        }],
+        walls: vec![east_wall()],
         regions: vec![RegionSpec {
             min: [0.0, -100.0],
             max: [200.0, 100.0],
@@ -136,13 +153,7 @@ fn a_region_s_vessels_hit_the_walls_at_its_border() {
     };
     let mut world = World::new(&spec, Path::new(".")).unwrap();
     assert_eq!(world.vessels[0].region, 1);
-    let mut touched = false;
-    let mut furthest = f64::NEG_INFINITY;
-    for _ in 0..500 {
-        world.step();
-        touched |= world.vessels[0].collision.terrain;
-        furthest = furthest.max(world.body_state(0).position.x);
-    }
+    let (touched, furthest) = drive_east(&mut world, 500);
     assert!(touched, "no contact with the wall");
     // The wall's west face is at 199.5 m; the hull's bow is a few metres ahead of its
     // origin, so the origin stops short of it.
@@ -167,12 +178,7 @@ fn without_continuous_collision_a_hull_at_top_speed_still_stops_at_a_wall() {
     ego.start.speed = 25.0;
     let spec = ScenarioSpec {
         sea: SeaSpec::default(),
-        walls: vec![WallSpec {
-            from: [200.0, -100.0],
-            to: [200.0, 100.0],
-            height: 3.0,
-            thickness: 1.0,
-        }],
+        walls: vec![east_wall()],
         vessels: vec![ego],
         ..pair(Vec::new())
     };
@@ -184,12 +190,7 @@ fn without_continuous_collision_a_hull_at_top_speed_still_stops_at_a_wall() {
             .max_ccd_substeps,
         0
     );
-    let (mut touched, mut furthest) = (false, f64::NEG_INFINITY);
-    for _ in 0..400 {
-        world.step();
-        touched |= world.vessels[0].collision.terrain;
-        furthest = furthest.max(world.body_state(0).position.x);
-    }
+    let (touched, furthest) = drive_east(&mut world, 400);
     assert!(touched, "no contact with the wall");
     assert!(furthest < 199.5, "went through the wall: {furthest} m");
 }
