@@ -13,7 +13,7 @@ use rapier3d::parry::shape::{ConvexPolyhedron, Shape};
 use rapier3d::parry::transformation::try_convex_hull;
 use rapier3d::prelude::Vec3;
 
-/// Default of [`crate::ScenarioSpec::collision_tolerance`], m: a tenth of the built-in
+/// Default of [`crate::world::ScenarioSpec::collision_tolerance`], m: a tenth of the built-in
 /// hulls' vertex spacing near the waterline, far below any terrain cell.
 pub const DEFAULT_COLLISION_TOLERANCE: f64 = 0.05;
 

@@ -724,9 +724,10 @@ impl World {
     }
 }
 
-/// Whether [`ScenarioSpec::ccd`] left automatic turns continuous collision detection on:
-/// when the fastest vessel, at its top speed `fastest` (m/s), moves more than half the
-/// thinnest of `walls` (or 0.5 m without walls) in a step of `dt` s.
+/// Whether continuous collision detection is on when [`ScenarioSpec::ccd`] is left
+/// automatic: when the fastest vessel, at its top speed `fastest` (m/s), moves in a step of
+/// `dt` s more than half the thinnest of `walls`, or more than 0.5 m (half a metre-thick
+/// wall) whatever the walls.
 ///
 /// Below that a hull cannot cross a wall's mid-plane in one step, so the contact pushes it
 /// back out on the side it came from; terrain is a surface over solid ground, and hulls are
