@@ -13,8 +13,8 @@ use parry3d::math::Real;
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::HeightField;
 
-/// The highest corner of every cell of a heightfield, and of every block of
-/// [`BLOCK`] × [`BLOCK`] cells, in its local frame (y up, scaled).
+/// The highest corner of every cell of a heightfield, and of every block of 8 × 8 cells,
+/// in its local frame (y up, scaled).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TerrainCells {
     max: Vec<Real>,
@@ -26,7 +26,7 @@ pub struct TerrainCells {
 
 /// Cells per side of a block: a sonar ray over open water crosses a block in one step
 /// instead of up to fifteen.
-pub const BLOCK: usize = 8;
+const BLOCK: usize = 8;
 
 impl TerrainCells {
     /// The cell maxima of `field`.
