@@ -226,19 +226,13 @@ impl OceanField {
     /// of the displacement and height: one stencil per cascade.
     #[inline]
     fn read(&self, x0: [f64; 2]) -> Read {
-        let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
-        for c in &self.cascades {
-            Stencil::new(c, x0[0], x0[1]).accumulate(&c.nodes, &mut value, &mut grad);
-        }
-        Read {
-            fields: value,
-            grad,
-        }
+        self.read_stencils(self.cascades.iter().map(|c| Stencil::new(c, x0[0], x0[1])))
     }
 
-    /// [`OceanField::read`] through stencils already made, one per cascade in order.
-    #[inline]
-    fn read_stencils(&self, stencils: &[Stencil]) -> Read {
+    /// [`OceanField::read`] through `stencils`, one per cascade in order (made already, or
+    /// as they are drawn).
+    #[inline(always)]
+    fn read_stencils(&self, stencils: impl Iterator<Item = Stencil>) -> Read {
         let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
         for (c, st) in self.cascades.iter().zip(stencils) {
             st.accumulate(&c.nodes, &mut value, &mut grad);
@@ -525,7 +519,7 @@ impl OceanField {
                     continue;
                 }
                 let read = if iteration == 0 && kept {
-                    self.read_stencils(&first[j][..self.cascades.len()])
+                    self.read_stencils(first[j].iter().copied())
                 } else {
                     self.read(x0[j])
                 };

@@ -113,20 +113,18 @@ impl TerrainCells {
                 }
             }
             // Where the ray leaves the cell's column (parry's next-cell step, computed first).
-            let (toi_x, right) = if ray.dir.x > 0.0 {
-                ((field.x_at(cell.1 + 1) - ray.origin.x) / ray.dir.x, true)
-            } else if ray.dir.x < 0.0 {
-                ((field.x_at(cell.1) - ray.origin.x) / ray.dir.x, false)
-            } else {
-                (Real::MAX, false)
-            };
-            let (toi_z, down) = if ray.dir.z > 0.0 {
-                ((field.z_at(cell.0 + 1) - ray.origin.z) / ray.dir.z, true)
-            } else if ray.dir.z < 0.0 {
-                ((field.z_at(cell.0) - ray.origin.z) / ray.dir.z, false)
-            } else {
-                (Real::MAX, false)
-            };
+            let (toi_x, right) = leave(
+                ray.origin.x,
+                ray.dir.x,
+                field.x_at(cell.1),
+                field.x_at(cell.1 + 1),
+            );
+            let (toi_z, down) = leave(
+                ray.origin.z,
+                ray.dir.z,
+                field.z_at(cell.0),
+                field.z_at(cell.0 + 1),
+            );
             let exit = toi_x.min(toi_z).min(max_t);
             if first || self.within_reach(cell, ray, enter, exit) {
                 let (a, b) = field.triangles_at(cell.0, cell.1);
@@ -189,20 +187,8 @@ impl TerrainCells {
         let (bi, bj) = (cell.0 / BLOCK, cell.1 / BLOCK);
         let (i0, i1) = (bi * BLOCK, ((bi + 1) * BLOCK).min(self.nrows));
         let (j0, j1) = (bj * BLOCK, ((bj + 1) * BLOCK).min(self.ncols));
-        let (toi_x, right) = if ray.dir.x > 0.0 {
-            ((field.x_at(j1) - ray.origin.x) / ray.dir.x, true)
-        } else if ray.dir.x < 0.0 {
-            ((field.x_at(j0) - ray.origin.x) / ray.dir.x, false)
-        } else {
-            (Real::MAX, false)
-        };
-        let (toi_z, down) = if ray.dir.z > 0.0 {
-            ((field.z_at(i1) - ray.origin.z) / ray.dir.z, true)
-        } else if ray.dir.z < 0.0 {
-            ((field.z_at(i0) - ray.origin.z) / ray.dir.z, false)
-        } else {
-            (Real::MAX, false)
-        };
+        let (toi_x, right) = leave(ray.origin.x, ray.dir.x, field.x_at(j0), field.x_at(j1));
+        let (toi_z, down) = leave(ray.origin.z, ray.dir.z, field.z_at(i0), field.z_at(i1));
         let exit = toi_x.min(toi_z).min(max_t);
         let top = self.blocks[bi * self.block_cols + bj];
         if reaches(top, ray, enter, exit) {
@@ -283,6 +269,20 @@ enum Crossing {
     To((usize, usize), Real),
     /// It leaves the field, or ends, over the block.
     Out,
+}
+
+/// When a ray along one axis, from `origin` at `dir` per unit time, leaves the interval
+/// [`lo`, `hi`], and whether through `hi`: parry's next-cell step, written once for cells
+/// and blocks (never, for a ray parallel to the faces).
+#[inline(always)]
+fn leave(origin: Real, dir: Real, lo: Real, hi: Real) -> (Real, bool) {
+    if dir > 0.0 {
+        ((hi - origin) / dir, true)
+    } else if dir < 0.0 {
+        ((lo - origin) / dir, false)
+    } else {
+        (Real::MAX, false)
+    }
 }
 
 /// Whether the ray, between the times `enter` and `exit` (widened by a margin for the

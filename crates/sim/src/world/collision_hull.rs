@@ -17,15 +17,15 @@ use rapier3d::prelude::Vec3;
 /// hulls' vertex spacing near the waterline, far below any terrain cell.
 pub const DEFAULT_COLLISION_TOLERANCE: f64 = 0.05;
 
-/// The vertices of a convex polytope inscribed in the convex hull of `points`, such that
+/// A convex polytope inscribed in the convex hull of `points`, such that
 /// no vertex of that hull lies farther than `tolerance` m outside it: greedy refinement
 /// from the extreme points along 13 axes, adding the farthest outlier until none is
 /// farther than `tolerance`. `None` if the points span no volume.
 ///
 /// The result is a subset of the hull's vertices, so the simplified shape is contained in
 /// the full one: it touches terrain at most `tolerance` later, never earlier.
-pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<Vec<Vec3>> {
-    let (hull, _) = try_convex_hull(points).ok()?;
+pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<ConvexPolyhedron> {
+    let (hull, faces) = try_convex_hull(points).ok()?;
     if hull.len() < 4 {
         return None;
     }
@@ -49,7 +49,7 @@ pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<Vec<Vec3>> {
             }
         }
     }
-    let full = ConvexPolyhedron::from_convex_hull(&hull)?;
+    let full = ConvexPolyhedron::from_convex_mesh(hull.clone(), &faces)?;
     let size = full.local_aabb().extents().max_element();
     if full.mass_properties(1.0).mass() <= 1e-9 * size * size * size {
         return None;
@@ -61,7 +61,7 @@ pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<Vec<Vec3>> {
             .map(|p| (*p, shape.distance_to_local_point(*p, true)))
             .max_by(|a, b| a.1.total_cmp(&b.1))?;
         if f64::from(distance) <= tolerance || chosen.contains(&worst) {
-            return Some(shape.points().to_vec());
+            return Some(shape);
         }
         chosen.push(worst);
     }
@@ -98,7 +98,10 @@ mod tests {
             .collect();
         let mut last = usize::MAX;
         for tolerance in [0.01, 0.05, 0.2] {
-            let v = collision_hull(&points, tolerance).unwrap();
+            let v = collision_hull(&points, tolerance)
+                .unwrap()
+                .points()
+                .to_vec();
             assert!(
                 outside(&points, &v) <= tolerance as f32 + 1e-5,
                 "{tolerance}"
@@ -120,7 +123,7 @@ mod tests {
                 }
             }
         }
-        let v = collision_hull(&points, 1e-4).unwrap();
+        let v = collision_hull(&points, 1e-4).unwrap().points().to_vec();
         assert_eq!(v.len(), 8);
         assert_eq!(outside(&points, &v), 0.0);
     }
@@ -130,8 +133,11 @@ mod tests {
         for b in aeolus_hull::library::builtin_vessels() {
             let mesh = b.shape.mesh(b.resolution).unwrap();
             let points: Vec<Vec3> = mesh.vertices.iter().map(|v| v.as_vec3()).collect();
-            let full = collision_hull(&points, 0.0).unwrap();
-            let simple = collision_hull(&points, DEFAULT_COLLISION_TOLERANCE).unwrap();
+            let full = collision_hull(&points, 0.0).unwrap().points().to_vec();
+            let simple = collision_hull(&points, DEFAULT_COLLISION_TOLERANCE)
+                .unwrap()
+                .points()
+                .to_vec();
             let gap = outside(&points, &simple);
             assert!(
                 gap <= DEFAULT_COLLISION_TOLERANCE as f32 + 1e-5,

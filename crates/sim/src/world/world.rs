@@ -419,10 +419,10 @@ impl World {
             let physics = &mut regions[region].physics;
             let handle = physics.insert_body(body);
             let points: Vec<Vec3> = vessel.mesh.vertices.iter().map(|v| v.as_vec3()).collect();
-            let no_hull = || invalid(key("vessel"), "its hull has no convex hull (flat mesh?)");
-            let vertices = collision_hull(&points, spec.collision_tolerance).ok_or_else(no_hull)?;
-            let collider = ColliderBuilder::convex_hull(&vertices)
-                .ok_or_else(no_hull)?
+            let hull = collision_hull(&points, spec.collision_tolerance).ok_or_else(|| {
+                invalid(key("vessel"), "its hull has no convex hull (flat mesh?)")
+            })?;
+            let collider = ColliderBuilder::new(SharedShape::new(hull))
                 .density(0.0)
                 .active_events(ActiveEvents::COLLISION_EVENTS)
                 .build();
@@ -766,9 +766,8 @@ fn step_region(
     physics.step();
     // Collision flags from the narrow phase's active contacts; handles are per rapier
     // world, so a vessel's partner is a vessel if it is one of this region's.
-    let hulls: Vec<ColliderHandle> = group.iter().map(|(v, _)| v.collider).collect();
-    for (v, _) in group.iter_mut() {
-        let mine = v.collider;
+    for k in 0..group.len() {
+        let mine = group[k].0.collider;
         let mut flags = CollisionFlags::default();
         for pair in physics.narrow_phase.contact_pairs_with(mine) {
             if !pair.has_any_active_contact() {
@@ -779,13 +778,13 @@ fn step_region(
             } else {
                 pair.collider1
             };
-            if hulls.contains(&other) {
+            if group.iter().any(|(v, _)| v.collider == other) {
                 flags.vessel = true;
             } else {
                 flags.terrain = true;
             }
         }
-        v.collision = flags;
+        group[k].0.collision = flags;
     }
 }
 
