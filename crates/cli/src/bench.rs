@@ -123,8 +123,10 @@ fn train_scene(b: TrainSceneBench) -> CliResult {
         quiet: true,
         out: None,
         force: false,
+        no_ocean_patch: false,
     };
-    let (scene, wall) = run_scene(&args, false)?;
+    let run = run_scene(&args, false, None)?;
+    let (scene, wall) = (run.scene, run.wall_s);
     let physics_steps = b.steps * scene.spec().decision_period as u64;
     let t = &scene.world.timings;
     let per_step = |s: f64| 1e3 * s / physics_steps as f64;

@@ -3,7 +3,7 @@
 
 use aeolus_sim::SimError;
 
-/// What `aeolus` reports on stderr before exiting with status 2.
+/// What `aeolus` reports on stderr before exiting with status 2 (130 when interrupted).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The simulator refused the input or failed.
@@ -28,6 +28,20 @@ pub enum CliError {
     /// which and what is allowed.
     #[error("{0}")]
     Usage(String),
+    /// Ctrl-C or SIGTERM stopped the command after it wrote what it had done; exit
+    /// status 130, as shells report an interrupted command.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
+}
+
+impl CliError {
+    /// The process's exit status for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Interrupted(_) => 130,
+            _ => 2,
+        }
+    }
 }
 
 impl From<aeolus_sim::recording::RecordingError> for CliError {

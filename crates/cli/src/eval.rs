@@ -67,6 +67,7 @@ pub fn run(args: EvalArgs) -> CliResult {
         own,
         repeat: args.repeat,
         seed: args.seed,
+        stop: Some(crate::interrupt::stop_flag()),
         ..EvalOptions::default()
     };
     let base = SuiteSpec::base_dir(&args.suite);
@@ -102,6 +103,12 @@ pub fn run(args: EvalArgs) -> CliResult {
         let sheet = overview_sheet(&drawn, columns, 320);
         crate::png_file::write_png(&sheet, &out.join("overview.png"))?;
     }
+    if report.interrupted {
+        eprintln!(
+            "interrupted: {} of {runs} runs in the report",
+            report.cases.len()
+        );
+    }
     eprintln!("wrote {}", out.display());
     let summary = markdown
         .split("\n\n")
@@ -109,6 +116,12 @@ pub fn run(args: EvalArgs) -> CliResult {
         .collect::<Vec<_>>()
         .join("\n\n");
     println!("{summary}");
+    if report.interrupted {
+        return Err(CliError::Interrupted(format!(
+            "{} of {runs} runs in the report",
+            report.cases.len()
+        )));
+    }
     Ok(())
 }
 

@@ -8,6 +8,7 @@ mod cli;
 mod error;
 mod eval;
 mod hull;
+mod interrupt;
 mod ocean;
 mod output;
 mod png_file;
@@ -23,8 +24,11 @@ fn main() -> std::process::ExitCode {
     match cli::run(args) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err}");
-            std::process::ExitCode::from(2)
+            match err {
+                error::CliError::Interrupted(_) => eprintln!("{err}"),
+                _ => eprintln!("error: {err}"),
+            }
+            std::process::ExitCode::from(err.exit_code())
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Guards on the files a command writes: never an input of the same run, and never an
-//! existing file that is not an MCAP recording unless `--force` says so.
+//! existing regular file that is not an MCAP recording unless `--force` says so.
 
 use std::io::Read;
 use std::path::Path;
@@ -22,7 +22,9 @@ pub fn check_recording(out: &Path, inputs: &[&Path], force: bool) -> CliResult {
             )));
         }
     }
-    if force || existing.is_dir() {
+    // A directory fails when it is opened, with the OS's reason; a device (`/dev/null`)
+    // holds nothing to lose.
+    if force || !existing.is_file() {
         return Ok(());
     }
     let mut head = [0u8; 8];

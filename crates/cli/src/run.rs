@@ -1,10 +1,8 @@
 //! `aeolus run`: a scenario, headless, to its end; a JSON summary on stdout.
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use aeolus_sim::run::{RunOptions, run_scenario_with};
 use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
@@ -83,12 +81,9 @@ pub fn run(args: RunArgs) -> CliResult {
         let inputs: Vec<&Path> = args.scenario.iter().map(PathBuf::as_path).collect();
         crate::output::check_recording(path, &inputs, args.force)?;
     }
-    // Ctrl-C stops the run at the next step; the recording is then finished as usual.
-    static STOP: AtomicBool = AtomicBool::new(false);
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
     let options = RunOptions {
         record: out.as_deref(),
-        stop: Some(&STOP),
+        stop: Some(crate::interrupt::stop_flag()),
     };
     let result = pool.install(|| {
         run_scenario_with(&spec, &base, &options, |step, total| {
@@ -103,12 +98,32 @@ pub fn run(args: RunArgs) -> CliResult {
     if let Some(e) = world.sea.gpu_fallback() {
         eprintln!("warning: {e}; the ocean continued on the CPU");
     }
-    if let Some(r) = &summary.recording {
-        eprintln!(
-            "recorded {} frames to {} (open it in Foxglove with assets/foxglove/aeolus.json)",
-            r.frames, r.path
-        );
-    }
     println!("{}", serde_json::to_string_pretty(&summary)?);
-    Ok(())
+    match &summary.recording {
+        Some(r) if r.error.is_some() => Err(CliError::Usage(format!(
+            "the run stopped at {:.2} s: {} ({} frames before it are in the file)",
+            summary.sim_time_s,
+            r.error.as_deref().unwrap_or_default(),
+            r.frames
+        ))),
+        Some(r) => {
+            eprintln!(
+                "recorded {} frames to {} (open it in Foxglove with assets/foxglove/aeolus.json)",
+                r.frames, r.path
+            );
+            interrupted(&summary)
+        }
+        None => interrupted(&summary),
+    }
+}
+
+fn interrupted(summary: &aeolus_sim::run::RunSummary) -> CliResult {
+    if summary.interrupted {
+        Err(CliError::Interrupted(format!(
+            "stopped at {:.2} s of simulated time",
+            summary.sim_time_s
+        )))
+    } else {
+        Ok(())
+    }
 }

@@ -1,12 +1,15 @@
 //! `aeolus train-scene`: the batched training scene run headless under a scripted policy,
 //! with per-agent episode statistics as JSON.
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aeolus_sim::recording::Recorder;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use aeolus_sim::recording::{Recorder, RecordingError};
+use aeolus_sim::run::RecordingSummary;
 use aeolus_sim::training::recording::{detections_json, sensor_update};
 use aeolus_sim::training::{TrainingScene, TrainingSpec};
 use clap::{Args, ValueEnum};
@@ -52,6 +55,9 @@ pub struct TrainSceneArgs {
     /// Overwrite the output even if it exists and is not an MCAP recording.
     #[arg(long)]
     pub force: bool,
+    /// Leave the sea-surface patch out of the recording (most of its size).
+    #[arg(long)]
+    pub no_ocean_patch: bool,
 }
 
 fn load(config: Option<&Path>) -> CliResult<TrainingSpec> {
@@ -61,8 +67,56 @@ fn load(config: Option<&Path>) -> CliResult<TrainingSpec> {
     })
 }
 
-/// The scene's run, timed: (scene, wall seconds).
-pub fn run_scene(args: &TrainSceneArgs, show_progress: bool) -> CliResult<(TrainingScene, f64)> {
+/// What a run of the scene did.
+pub struct SceneRun {
+    pub scene: TrainingScene,
+    /// Wall-clock time of the decisions, s.
+    pub wall_s: f64,
+    /// Decision steps taken.
+    pub decisions: u64,
+    /// Stopped early: by a signal, or a failed write of the recording.
+    pub interrupted: bool,
+    /// The recording written, if any.
+    pub recording: Option<RecordingSummary>,
+}
+
+/// The scripted policy's actions for the current observations.
+fn act(
+    policy: Policy,
+    scene: &TrainingScene,
+    obs: &[f32],
+    rng: &mut ChaCha8Rng,
+    actions: &mut [[f64; 2]],
+) {
+    let len = scene.model.layout.len;
+    let beta = scene.model.layout.slice("o_wp.beta").map_or(1, |s| s.start);
+    for (i, a) in actions.iter_mut().enumerate() {
+        *a = match policy {
+            Policy::Random => [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)],
+            Policy::Autopilot => {
+                let b = obs[i * len + beta] as f64;
+                [0.7, (4.0 * b).clamp(-1.0, 1.0)]
+            }
+        };
+    }
+}
+
+/// Records one decision: the world and the sensors.
+fn record(r: &mut Recorder, scene: &TrainingScene) -> Result<(), RecordingError> {
+    r.record(&scene.world)?;
+    r.record_sensors(
+        scene.world.time,
+        &sensor_update(scene),
+        &detections_json(scene),
+    )
+}
+
+/// The scene's run, timed, stopping early on Ctrl-C or SIGTERM when `stop` is given.
+pub fn run_scene(
+    args: &TrainSceneArgs,
+    show_progress: bool,
+    stop: Option<&AtomicBool>,
+) -> CliResult<SceneRun> {
     let mut spec = load(args.config.as_deref())?;
     if let Some(seed) = args.seed {
         spec.seed = seed;
@@ -91,7 +145,8 @@ pub fn run_scene(args: &TrainSceneArgs, show_progress: bool) -> CliResult<(Train
         let mut scene = TrainingScene::new(&spec, &base)?;
         let mut recorder = match &args.out {
             Some(path) => {
-                let mut r = Recorder::create(path, &scene.world)?;
+                let mut r =
+                    Recorder::create(path, &scene.world)?.with_ocean_patch(!args.no_ocean_patch);
                 r.enable_sensors()?;
                 Some(r)
             }
@@ -101,47 +156,67 @@ pub fn run_scene(args: &TrainSceneArgs, show_progress: bool) -> CliResult<(Train
         scene.observe_all(&mut batch);
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         rng.set_stream(u64::MAX - 1);
-        let n = scene.len();
-        let len = scene.model.layout.len;
-        let beta = scene.model.layout.slice("o_wp.beta").map_or(1, |s| s.start);
-        let mut actions = vec![[0.0f64; 2]; n];
+        let mut actions = vec![[0.0f64; 2]; scene.len()];
+        let (mut decisions, mut interrupted, mut error) = (0, false, None);
         let start = Instant::now();
-        for _ in 0..args.steps {
-            for (i, a) in actions.iter_mut().enumerate() {
-                *a = match args.policy {
-                    Policy::Random => [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)],
-                    Policy::Autopilot => {
-                        let b = batch.observations[i * len + beta] as f64;
-                        [0.7, (4.0 * b).clamp(-1.0, 1.0)]
-                    }
-                };
+        while decisions < args.steps {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                interrupted = true;
+                break;
             }
+            act(
+                args.policy,
+                &scene,
+                &batch.observations,
+                &mut rng,
+                &mut actions,
+            );
             scene.step(&actions, &mut batch)?;
-            if let Some(r) = &mut recorder {
-                r.record(&scene.world);
-                r.record_sensors(
-                    scene.world.time,
-                    &sensor_update(&scene),
-                    &detections_json(&scene),
-                );
-            }
+            decisions += 1;
             bar.inc(1);
-        }
-        bar.finish_and_clear();
-        if let Some(r) = recorder {
-            let frames = r.frames();
-            r.finish()?;
-            if let Some(p) = &args.out {
-                eprintln!("recorded {frames} decisions to {}", p.display());
+            if let Some(Err(e)) = recorder.as_mut().map(|r| record(r, &scene)) {
+                (interrupted, error) = (true, Some(e.to_string()));
+                break;
             }
         }
-        Ok((scene, start.elapsed().as_secs_f64()))
+        let wall_s = start.elapsed().as_secs_f64();
+        bar.finish_and_clear();
+        let recording = match (recorder, &args.out) {
+            (Some(r), Some(path)) => {
+                let frames = if error.is_none() {
+                    let frames = r.frames();
+                    r.finish()?;
+                    frames
+                } else {
+                    r.saved_frames()
+                };
+                Some(RecordingSummary {
+                    path: path.display().to_string(),
+                    frames,
+                    error,
+                })
+            }
+            _ => None,
+        };
+        Ok(SceneRun {
+            scene,
+            wall_s,
+            decisions,
+            interrupted,
+            recording,
+        })
     })
 }
 
 pub fn run(args: TrainSceneArgs) -> CliResult {
-    let (scene, wall) = run_scene(&args, true)?;
-    let physics_steps = args.steps * scene.spec().decision_period as u64;
+    let SceneRun {
+        scene,
+        wall_s: wall,
+        decisions,
+        interrupted,
+        recording,
+    } = run_scene(&args, true, Some(crate::interrupt::stop_flag()))?;
+    let physics_steps = decisions * scene.spec().decision_period as u64;
     let agents: Vec<serde_json::Value> = scene
         .agents
         .iter()
@@ -171,7 +246,9 @@ pub fn run(args: TrainSceneArgs) -> CliResult {
         .collect();
     let report = serde_json::json!({
         "agents": scene.len(),
-        "decision_steps": args.steps,
+        "interrupted": interrupted,
+        "recording": recording,
+        "decision_steps": decisions,
         "physics_steps": physics_steps,
         "simulated_s": physics_steps as f64 * scene.spec().dt,
         "wall_s": wall,
@@ -181,5 +258,24 @@ pub fn run(args: TrainSceneArgs) -> CliResult {
         "per_agent": agents,
     });
     println!("{}", serde_json::to_string_pretty(&report)?);
+    match recording {
+        Some(RecordingSummary {
+            error: Some(e),
+            frames,
+            ..
+        }) => {
+            return Err(CliError::Usage(format!(
+                "the run stopped after {decisions} decisions: {e} ({frames} before it are in the file)"
+            )));
+        }
+        Some(r) => eprintln!("recorded {} decisions to {}", r.frames, r.path),
+        None => {}
+    }
+    if interrupted {
+        return Err(CliError::Interrupted(format!(
+            "stopped after {decisions} of {} decisions",
+            args.steps
+        )));
+    }
     Ok(())
 }

@@ -57,7 +57,8 @@ pub struct Cpa {
 pub struct RunSummary {
     /// Seed of the run.
     pub seed: u64,
-    /// Whether the run was stopped before its duration (Ctrl-C).
+    /// Whether the run was stopped before its duration: by Ctrl-C, SIGTERM, or a failed
+    /// write of its recording.
     pub interrupted: bool,
     /// The recording written, if any, and its frames.
     pub recording: Option<RecordingSummary>,
@@ -78,8 +79,10 @@ pub struct RunSummary {
 pub struct RecordingSummary {
     /// The MCAP file.
     pub path: String,
-    /// Frames recorded.
+    /// Frames in the file.
     pub frames: u64,
+    /// Why the recording failed (the run then stopped at that step), if it did.
+    pub error: Option<String>,
 }
 
 /// Options of [`run_scenario`] beyond the scenario itself.
@@ -128,11 +131,13 @@ pub fn run_scenario_with(
     let mut recorder = match options.record {
         Some(path) => {
             let mut r = Recorder::create(path, &world)?;
-            r.record(&world);
+            r.record(&world)?;
             Some(r)
         }
         None => None,
     };
+    let mut record_error = None;
+    let mut done = 0;
     let total = (spec.duration / spec.dt).round() as u64;
     let mut tally = Tally::new(&world);
     let mut interrupted = false;
@@ -147,24 +152,37 @@ pub fn run_scenario_with(
         }
         pilots.act(&mut world);
         world.step();
-        if let Some(r) = recorder.as_mut() {
-            if step % spec.recording.every == 0 {
-                r.record(&world);
-            }
-        }
         tally.add_step(&world);
         tally.add_events(&world, &pilots);
+        done = step;
         progress(step, total);
+        if let Some(r) = recorder.as_mut() {
+            if step % spec.recording.every == 0 {
+                if let Err(e) = r.record(&world) {
+                    record_error = Some(e.to_string());
+                    interrupted = true;
+                    break;
+                }
+            }
+        }
     }
     let wall = start.elapsed().as_secs_f64();
-    let vessels = tally.finish(&world, &pilots, total);
+    let vessels = tally.finish(&world, &pilots, done);
     let recording = match (recorder, options.record) {
         (Some(r), Some(path)) => {
-            let frames = r.frames();
-            r.finish()?;
+            // After a failed write the file keeps its last checkpoint: finishing would fail
+            // the same way.
+            let frames = if record_error.is_none() {
+                let frames = r.frames();
+                r.finish()?;
+                frames
+            } else {
+                r.saved_frames()
+            };
             Some(RecordingSummary {
                 path: path.display().to_string(),
                 frames,
+                error: record_error,
             })
         }
         _ => None,
@@ -268,12 +286,12 @@ impl Tally {
         }
     }
 
-    /// The summaries by vessel name, after `total` steps were asked for.
-    fn finish(self, world: &World, pilots: &Pilots, total: u64) -> BTreeMap<String, VesselSummary> {
+    /// The summaries by vessel name, after `steps` steps taken.
+    fn finish(self, world: &World, pilots: &Pilots, steps: u64) -> BTreeMap<String, VesselSummary> {
         let mut vessels = BTreeMap::new();
         for (i, mut sum) in self.summaries.into_iter().enumerate() {
-            sum.mean_speed_m_s = if total > 0 {
-                self.speed_sum[i] / total as f64
+            sum.mean_speed_m_s = if steps > 0 {
+                self.speed_sum[i] / steps as f64
             } else {
                 0.0
             };

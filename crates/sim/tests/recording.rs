@@ -169,3 +169,64 @@ fn states_carry_the_course_over_ground_and_the_ocean_patch_can_be_left_out() {
     }
     std::fs::remove_file(&path).ok();
 }
+
+/// The summary a seeking reader finds at the end of `bytes`, and the messages it reaches
+/// through the summary's chunk indexes.
+fn indexed(bytes: &[u8]) -> (mcap::Summary, usize) {
+    let summary = mcap::Summary::read(bytes)
+        .expect("the file ends in a footer and a summary")
+        .expect("the file has a summary");
+    let mut messages = 0;
+    for chunk in &summary.chunk_indexes {
+        messages += summary.stream_chunk(bytes, chunk).unwrap().count();
+    }
+    (summary, messages)
+}
+
+#[test]
+fn a_recording_is_whole_on_disk_at_every_checkpoint_before_it_is_finished() {
+    let path = std::env::temp_dir().join(format!("aeolus-ckpt-{}.mcap", std::process::id()));
+    let mut file = aeolus_sim::recording::McapFile::create(&path).unwrap();
+    // Created: already a valid, empty recording.
+    let (summary, n) = indexed(&std::fs::read(&path).unwrap());
+    assert_eq!((summary.chunk_indexes.len(), n), (0, 0));
+    let schema = file.add_schema("test.Count", "jsonschema", b"{}").unwrap();
+    let channel = file.add_channel(schema, "/count", "json").unwrap();
+    let write = |file: &mut aeolus_sim::recording::McapFile, range: std::ops::Range<u64>| {
+        for k in range {
+            file.write(channel, k * 1_000_000, format!("{{\"k\":{k}}}").as_bytes())
+                .unwrap();
+        }
+    };
+    write(&mut file, 0..100);
+    file.checkpoint().unwrap();
+    // What a kill -9 now would leave: the bytes on disk, unfinished.
+    let (summary, n) = indexed(&std::fs::read(&path).unwrap());
+    let stats = summary.stats.as_ref().unwrap();
+    assert_eq!((n, stats.message_count), (100, 100));
+    assert_eq!(stats.channel_message_counts[&channel], 100);
+    assert_eq!(
+        (stats.message_start_time, stats.message_end_time),
+        (0, 99_000_000)
+    );
+    assert_eq!(summary.channels[&channel].topic, "/count");
+    // Messages after the last checkpoint are not yet on disk; the file is still whole.
+    write(&mut file, 100..150);
+    assert_eq!(indexed(&std::fs::read(&path).unwrap()).1, 100);
+    file.checkpoint().unwrap();
+    let (summary, n) = indexed(&std::fs::read(&path).unwrap());
+    assert_eq!((n, summary.chunk_indexes.len()), (150, 2));
+    // The linear reader agrees, message for message, in order.
+    let bytes = std::fs::read(&path).unwrap();
+    let ks: Vec<u64> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap().log_time / 1_000_000)
+        .collect();
+    assert_eq!(ks, (0..150).collect::<Vec<_>>());
+    // Finished: the mcap crate's own summary, with the same messages.
+    write(&mut file, 150..160);
+    file.finish().unwrap();
+    let (summary, n) = indexed(&std::fs::read(&path).unwrap());
+    assert_eq!((n, summary.stats.unwrap().message_count), (160, 160));
+    std::fs::remove_file(&path).ok();
+}

@@ -20,7 +20,7 @@ pub mod run;
 pub mod suite;
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use aeolus_colreg::ScoreParams;
@@ -44,6 +44,9 @@ pub struct EvalOptions {
     pub seed: u64,
     /// The score parameters.
     pub params: ScoreParams,
+    /// Checked before each run: once set, the runs not yet begun are left out and the
+    /// report says it was interrupted.
+    pub stop: Option<&'static AtomicBool>,
 }
 
 impl Default for EvalOptions {
@@ -53,6 +56,7 @@ impl Default for EvalOptions {
             repeat: 1,
             seed: 0,
             params: ScoreParams::default(),
+            stop: None,
         }
     }
 }
@@ -127,7 +131,10 @@ pub fn evaluate(
     let cases = jobs
         .par_iter()
         .with_max_len(1)
-        .map(|&(c, repeat)| -> Result<CaseReport, SimError> {
+        .map(|&(c, repeat)| -> Result<Option<CaseReport>, SimError> {
+            if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return Ok(None);
+            }
             let case = &suite.cases[c];
             let run = run_case(
                 suite,
@@ -141,14 +148,17 @@ pub fn evaluate(
                 base,
             )?;
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
-            Ok(score_case(case, repeat, &run, &options.params))
+            Ok(Some(score_case(case, repeat, &run, &options.params)))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(SuiteReport::new(
+    let interrupted = cases.iter().any(Option::is_none);
+    let mut report = SuiteReport::new(
         &suite.name,
         own,
         options.params,
-        cases,
+        cases.into_iter().flatten().collect(),
         clock.elapsed().as_secs_f64(),
-    ))
+    );
+    report.interrupted = interrupted;
+    Ok(report)
 }

@@ -187,6 +187,8 @@ pub struct SuiteReport {
     pub cases: Vec<CaseReport>,
     /// Wall-clock time of the whole evaluation, s.
     pub wall_time_s: f64,
+    /// Stopped early (Ctrl-C, SIGTERM): the runs not begun are missing from `cases`.
+    pub interrupted: bool,
 }
 
 impl SuiteReport {
@@ -219,6 +221,7 @@ impl SuiteReport {
             tallies,
             cases,
             wall_time_s,
+            interrupted: false,
         }
     }
 
@@ -232,6 +235,9 @@ impl SuiteReport {
             self.wall_time_s,
             self.params.safe_distance
         );
+        if self.interrupted {
+            out.push_str("**Interrupted**: the runs not begun before the stop are left out.\n\n");
+        }
         out.push_str("| family | runs | success | collisions | COLREG passed | mean score | median min. separation (m) |\n|---|---|---|---|---|---|---|\n");
         for t in &self.tallies {
             out.push_str(&format!(

@@ -6,19 +6,20 @@
 //! `assets/foxglove/aeolus.json` for a 3-D view with plots. Message times are simulation
 //! time (nanoseconds from t = 0).
 
-use std::fs::File;
-use std::io::BufWriter;
+mod mcap_file;
+
 use std::path::Path;
-use std::sync::Arc;
 
 use aeolus_ocean::WaterSurface;
+use foxglove::Encode;
 use foxglove::messages::{
     Color, FrameTransform, FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity,
     SceneUpdate, Timestamp, TriangleListPrimitive, Vector3,
 };
-use foxglove::{Channel, Context, McapWriterHandle, RawChannel, Schema};
 use glam::DVec3;
 use serde::Serialize;
+
+pub use mcap_file::McapFile;
 
 use crate::world::World;
 
@@ -30,9 +31,18 @@ pub enum RecordingError {
     Io {
         /// The file.
         path: String,
-        /// What went wrong.
+        /// What went wrong: the operating system's reason where it gave one.
         reason: String,
     },
+}
+
+impl RecordingError {
+    fn io(path: &str, e: &dyn std::fmt::Display) -> Self {
+        Self::Io {
+            path: path.to_owned(),
+            reason: e.to_string(),
+        }
+    }
 }
 
 /// Per-vessel state, one JSON message per recorded step on `/vessels/<name>/state`.
@@ -67,27 +77,20 @@ const STATE_SCHEMA: &str = r#"{"type":"object","properties":{"time_s":{"type":"n
 
 const DETECTIONS_SCHEMA: &str = r#"{"type":"object","properties":{"time_s":{"type":"number"},"detections":{"type":"array","items":{"type":"object","properties":{"agent":{"type":"integer"},"target":{"type":"integer"},"bbox":{"type":"array","items":{"type":"number"}},"confidence":{"type":"number"}}}}}}"#;
 
-/// An open recording. Dropping it finishes the file (so an error or an interrupted run
-/// still leaves a readable MCAP); [`Recorder::finish`] does so and reports errors.
+/// An open recording, crash-safe (see [`McapFile`]): a kill leaves a file that standard
+/// readers open, holding all but the last second or so. [`Recorder::finish`] completes it.
+#[derive(Debug)]
 pub struct Recorder {
-    path: String,
-    mcap: Option<McapWriterHandle<BufWriter<File>>>,
-    transforms: Channel<FrameTransforms>,
-    scene: Channel<SceneUpdate>,
-    ocean: Channel<SceneUpdate>,
-    states: Vec<Arc<RawChannel>>,
-    sensors: Option<(Channel<SceneUpdate>, Arc<RawChannel>)>,
-    context: Arc<Context>,
+    mcap: McapFile,
+    transforms: u16,
+    scene: u16,
+    ocean: u16,
+    ocean_patch: bool,
+    states: Vec<u16>,
+    sensors: Option<(u16, u16)>,
     frames: u64,
-}
-
-impl std::fmt::Debug for Recorder {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Recorder")
-            .field("path", &self.path)
-            .field("frames", &self.frames)
-            .finish()
-    }
+    saved_frames: u64,
+    buffer: Vec<u8>,
 }
 
 fn nanos(t: f64) -> u64 {
@@ -143,54 +146,94 @@ fn grid_indices(m: usize) -> Vec<u32> {
     indices
 }
 
+/// A channel on `topic` for a Foxglove message type, with its schema.
+fn foxglove_channel<T: Encode>(mcap: &mut McapFile, topic: &str) -> Result<u16, RecordingError> {
+    let schema = match T::get_schema() {
+        Some(s) => mcap.add_schema(&s.name, &s.encoding, &s.data)?,
+        None => 0,
+    };
+    mcap.add_channel(schema, topic, &T::get_message_encoding())
+}
+
+/// A channel of JSON messages on `topic` described by a JSON schema.
+fn json_channel(
+    mcap: &mut McapFile,
+    topic: &str,
+    name: &str,
+    schema: &str,
+) -> Result<u16, RecordingError> {
+    let schema = mcap.add_schema(name, "jsonschema", schema.as_bytes())?;
+    mcap.add_channel(schema, topic, "json")
+}
+
 impl Recorder {
-    /// Creates (or overwrites) `path` and writes the static scene of `world`.
+    /// Creates (or overwrites) `path` and writes the static scene of `world`. The sea-surface
+    /// patch is recorded when the scenario's `recording.ocean` says so.
     pub fn create(path: &Path, world: &World) -> Result<Self, RecordingError> {
-        let name = path.display().to_string();
-        let io = |e: &dyn std::fmt::Display| RecordingError::Io {
-            path: name.clone(),
-            reason: e.to_string(),
-        };
-        let file = File::create(path).map_err(|e| io(&e))?;
-        let context = Context::new();
-        let mcap = context
-            .mcap_writer()
-            .create(BufWriter::new(file))
-            .map_err(|e| io(&e))?;
-        let transforms = context.channel_builder("/tf").build::<FrameTransforms>();
-        let scene = context.channel_builder("/scene").build::<SceneUpdate>();
-        let ocean = context.channel_builder("/ocean").build::<SceneUpdate>();
-        let mut states = Vec::new();
-        for v in &world.vessels {
-            let channel = context
-                .channel_builder(format!("/vessels/{}/state", v.name))
-                .message_encoding("json")
-                .schema(Schema::new(
-                    "aeolus.VesselState",
-                    "jsonschema",
-                    STATE_SCHEMA.as_bytes().to_vec(),
-                ))
-                .build_raw()
-                .map_err(|e| io(&e))?;
-            states.push(channel);
-        }
-        let rec = Self {
-            path: name,
-            mcap: Some(mcap),
+        let mut mcap = McapFile::create(path)?;
+        let transforms = foxglove_channel::<FrameTransforms>(&mut mcap, "/tf")?;
+        let scene = foxglove_channel::<SceneUpdate>(&mut mcap, "/scene")?;
+        let ocean = foxglove_channel::<SceneUpdate>(&mut mcap, "/ocean")?;
+        let states = world
+            .vessels
+            .iter()
+            .map(|v| {
+                let topic = format!("/vessels/{}/state", v.name);
+                json_channel(&mut mcap, &topic, "aeolus.VesselState", STATE_SCHEMA)
+            })
+            .collect::<Result<_, _>>()?;
+        let mut rec = Self {
+            mcap,
             transforms,
             scene,
             ocean,
+            ocean_patch: world.model.spec.recording.ocean,
             states,
             sensors: None,
-            context,
             frames: 0,
+            saved_frames: 0,
+            buffer: Vec::new(),
         };
-        rec.write_static_scene(world);
+        rec.write_static_scene(world)?;
+        // The channels and the static scene are on disk before the first step.
+        rec.mcap.checkpoint()?;
         Ok(rec)
     }
 
+    /// Records the sea-surface patch (or not), whatever the scenario says.
+    pub fn with_ocean_patch(mut self, on: bool) -> Self {
+        self.ocean_patch = on;
+        self
+    }
+
+    /// Logs a Foxglove message on `channel` at `ns`.
+    fn log<T: Encode>(&mut self, channel: u16, message: &T, ns: u64) -> Result<(), RecordingError> {
+        self.buffer.clear();
+        message
+            .encode(&mut self.buffer)
+            .map_err(|e| RecordingError::Io {
+                path: self.mcap.path().to_owned(),
+                reason: format!("encoding a message: {e}"),
+            })?;
+        self.mcap.write(channel, ns, &self.buffer)
+    }
+
+    /// Logs `value` as JSON on `channel` at `ns`.
+    fn log_json<T: Serialize>(
+        &mut self,
+        channel: u16,
+        value: &T,
+        ns: u64,
+    ) -> Result<(), RecordingError> {
+        let json = serde_json::to_vec(value).map_err(|e| RecordingError::Io {
+            path: self.mcap.path().to_owned(),
+            reason: format!("encoding a message: {e}"),
+        })?;
+        self.mcap.write(channel, ns, &json)
+    }
+
     /// Hull meshes (in each vessel's frame), terrain and waypoints (in `world`), forever.
-    fn write_static_scene(&self, world: &World) {
+    fn write_static_scene(&mut self, world: &World) -> Result<(), RecordingError> {
         let hulls = world
             .vessels
             .iter()
@@ -211,18 +254,17 @@ impl Recorder {
             .iter()
             .enumerate()
             .map(|(k, island)| terrain_entity(k, &island.heights));
-        self.scene.log_with_time(
-            &SceneUpdate {
-                deletions: vec![],
-                entities: hulls.chain(routes).chain(terrain).collect(),
-            },
-            nanos(0.0),
-        );
+        let update = SceneUpdate {
+            deletions: vec![],
+            entities: hulls.chain(routes).chain(terrain).collect(),
+        };
+        self.log(self.scene, &update, nanos(0.0))
     }
 
     /// Records the state of `world` at its current time: transforms, per-vessel series and,
-    /// once a second, a 64 m ocean patch around the first vessel.
-    pub fn record(&mut self, world: &World) {
+    /// once a second, a 64 m ocean patch around the first vessel. The first failed write
+    /// ends the recording: this and every later call return its error.
+    pub fn record(&mut self, world: &World) -> Result<(), RecordingError> {
         let t = world.time;
         let ns = nanos(t);
         let mut transforms = Vec::with_capacity(world.vessels.len());
@@ -267,86 +309,82 @@ impl Recorder {
                 steering: thruster.yaw,
                 collision: v.collision.any(),
             };
-            if let Ok(json) = serde_json::to_vec(&record) {
-                self.states[i]
-                    .log_with_meta(&json, foxglove::PartialMetadata { log_time: Some(ns) });
-            }
+            self.log_json(self.states[i], &record, ns)?;
         }
-        self.transforms
-            .log_with_time(&FrameTransforms { transforms }, ns);
-        if world.model.spec.recording.ocean && self.frames % 10 == 0 && !world.vessels.is_empty() {
-            self.ocean.log_with_time(&self.ocean_patch(world), ns);
+        self.log(self.transforms, &FrameTransforms { transforms }, ns)?;
+        if self.ocean_patch && self.frames % 10 == 0 && !world.vessels.is_empty() {
+            let patch = ocean_patch(world);
+            self.log(self.ocean, &patch, ns)?;
         }
         self.frames += 1;
-    }
-
-    /// A 32 × 32 grid of the sea surface, 2 m apart, centred on the first vessel.
-    fn ocean_patch(&self, world: &World) -> SceneUpdate {
-        let c = world.body_state(0).position;
-        let m = 32usize;
-        let spacing = 2.0;
-        let mut points = Vec::with_capacity(m * m);
-        for j in 0..m {
-            for i in 0..m {
-                let x = (c.x / spacing).round() * spacing + (i as f64 - m as f64 / 2.0) * spacing;
-                let y = (c.y / spacing).round() * spacing + (j as f64 - m as f64 / 2.0) * spacing;
-                points.push(point(DVec3::new(x, y, world.sea.elevation(x, y))));
-            }
+        if self.mcap.checkpoint_if_due()? {
+            self.saved_frames = self.frames;
         }
-        let indices = grid_indices(m);
-        SceneUpdate {
-            deletions: vec![],
-            entities: vec![SceneEntity {
-                timestamp: stamp(world.time),
-                frame_id: "world".into(),
-                id: "ocean".into(),
-                triangles: vec![TriangleListPrimitive {
-                    pose: identity(),
-                    points,
-                    color: colour(0.1, 0.35, 0.6, 0.8),
-                    colors: vec![],
-                    indices,
-                }],
-                ..Default::default()
+        Ok(())
+    }
+}
+
+/// A 32 × 32 grid of the sea surface, 2 m apart, centred on the first vessel.
+fn ocean_patch(world: &World) -> SceneUpdate {
+    let c = world.body_state(0).position;
+    let m = 32usize;
+    let spacing = 2.0;
+    let mut points = Vec::with_capacity(m * m);
+    for j in 0..m {
+        for i in 0..m {
+            let x = (c.x / spacing).round() * spacing + (i as f64 - m as f64 / 2.0) * spacing;
+            let y = (c.y / spacing).round() * spacing + (j as f64 - m as f64 / 2.0) * spacing;
+            points.push(point(DVec3::new(x, y, world.sea.elevation(x, y))));
+        }
+    }
+    let indices = grid_indices(m);
+    SceneUpdate {
+        deletions: vec![],
+        entities: vec![SceneEntity {
+            timestamp: stamp(world.time),
+            frame_id: "world".into(),
+            id: "ocean".into(),
+            triangles: vec![TriangleListPrimitive {
+                pose: identity(),
+                points,
+                color: colour(0.1, 0.35, 0.6, 0.8),
+                colors: vec![],
+                indices,
             }],
-        }
+            ..Default::default()
+        }],
     }
+}
 
+impl Recorder {
     /// Adds the sensor topics: `/sensors` (a scene update of sonar rays, radar tracks and
     /// waypoints, built by the caller) and `/detections` (JSON camera detections).
     pub fn enable_sensors(&mut self) -> Result<(), RecordingError> {
-        let scene = self
-            .context
-            .channel_builder("/sensors")
-            .build::<SceneUpdate>();
-        let detections = self
-            .context
-            .channel_builder("/detections")
-            .message_encoding("json")
-            .schema(Schema::new(
-                "aeolus.Detections",
-                "jsonschema",
-                DETECTIONS_SCHEMA.as_bytes().to_vec(),
-            ))
-            .build_raw()
-            .map_err(|e| RecordingError::Io {
-                path: self.path.clone(),
-                reason: e.to_string(),
-            })?;
+        let scene = foxglove_channel::<SceneUpdate>(&mut self.mcap, "/sensors")?;
+        let detections = json_channel(
+            &mut self.mcap,
+            "/detections",
+            "aeolus.Detections",
+            DETECTIONS_SCHEMA,
+        )?;
         self.sensors = Some((scene, detections));
         Ok(())
     }
 
     /// Logs a sensor scene update and the camera detections (a JSON value) at time `t`, s;
     /// nothing unless [`Recorder::enable_sensors`] was called.
-    pub fn record_sensors(&self, t: f64, update: &SceneUpdate, detections: &serde_json::Value) {
-        if let Some((scene, channel)) = &self.sensors {
+    pub fn record_sensors(
+        &mut self,
+        t: f64,
+        update: &SceneUpdate,
+        detections: &serde_json::Value,
+    ) -> Result<(), RecordingError> {
+        if let Some((scene, channel)) = self.sensors {
             let ns = nanos(t);
-            scene.log_with_time(update, ns);
-            if let Ok(json) = serde_json::to_vec(detections) {
-                channel.log_with_meta(&json, foxglove::PartialMetadata { log_time: Some(ns) });
-            }
+            self.log(scene, update, ns)?;
+            self.log_json(channel, detections, ns)?;
         }
+        Ok(())
     }
 
     /// Frames recorded so far.
@@ -354,15 +392,15 @@ impl Recorder {
         self.frames
     }
 
-    /// Flushes and closes the file.
-    pub fn finish(mut self) -> Result<(), RecordingError> {
-        if let Some(mcap) = self.mcap.take() {
-            mcap.close().map_err(|e| RecordingError::Io {
-                path: self.path.clone(),
-                reason: e.to_string(),
-            })?;
-        }
-        Ok(())
+    /// Frames in the file as it is on disk now (at its last checkpoint): all of them once
+    /// finished, those of the last checkpoint after a failed write.
+    pub fn saved_frames(&self) -> u64 {
+        self.saved_frames
+    }
+
+    /// Completes the file with its summary and closes it.
+    pub fn finish(self) -> Result<(), RecordingError> {
+        self.mcap.finish()
     }
 }
 
