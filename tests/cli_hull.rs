@@ -77,3 +77,36 @@ fn broken_inputs_fail_with_a_message() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn a_centre_of_gravity_out_of_bounds_is_refused_and_a_capsizing_one_warned_of() {
+    let boat = asset("motorboat.toml");
+    let out = aeolus(&["hull", "stats", &boat, "--cog-z", "1e6"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--cog-z") && err.contains("allowed"), "{err}");
+    // 3 m up on a 1.4 m deep hull: accepted, with GM_T < 0 and the warnings that say so.
+    let out = aeolus(&["hull", "stats", &boat, "--cog-z", "3"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["gm_t_m"].as_f64().unwrap() < 0.0);
+    let warnings: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings.iter().any(|w| w.contains("unstable in roll")),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings.iter().any(|w| w.contains("above the hull's top")),
+        "{warnings:?}"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning: unstable in roll"));
+    // Its own centre of gravity: stable, no warning.
+    let out = aeolus(&["hull", "stats", &boat]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 0, "{v}");
+}

@@ -128,6 +128,8 @@ fn bad_values_fail_with_the_field_and_its_range() {
         (vec!["--grid", "300"], "grid"),
         (vec!["--wind-speed", "NaN"], "wind_speed"),
         (vec!["--cascades", "100,200"], "cascade_sizes[1]"),
+        (vec!["--time", "1e300"], "--time"),
+        (vec!["--time", "nan"], "--time"),
     ] {
         let out = aeolus(&[&["ocean"], &args[..]].concat());
         let err = String::from_utf8_lossy(&out.stderr);

@@ -42,6 +42,17 @@ enum Command {
     TrainScene(train_scene::TrainSceneArgs),
 }
 
+/// A floating-point option `flag` must be finite and within [lo, hi] (`unit` after it).
+pub(crate) fn check_flag(flag: &str, value: f64, lo: f64, hi: f64, unit: &str) -> CliResult {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(CliError::Usage(format!(
+            "invalid {flag} {value:?}: allowed a finite value in [{lo:e}, {hi:e}]{unit}"
+        )))
+    }
+}
+
 /// A rayon pool of `threads` workers (all cores when None); results never depend on it.
 pub(crate) fn thread_pool(threads: Option<usize>) -> CliResult<rayon::ThreadPool> {
     let threads =

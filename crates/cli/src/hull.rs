@@ -3,7 +3,7 @@
 use crate::error::CliResult;
 use std::path::PathBuf;
 
-use aeolus_hull::hydrostatics::hydrostatic_report;
+use aeolus_hull::hydrostatics::{hydrostatic_report, hydrostatic_warnings};
 use aeolus_hull::library::write_builtin_vessels;
 use aeolus_hull::load::{UpAxis, load_mesh};
 use aeolus_hull::mass::{MassDistribution, inertia_tensor, volume_integrals};
@@ -99,23 +99,25 @@ fn stats(args: StatsArgs) -> CliResult {
     if let Some(m) = args.mass {
         mass = m;
     }
-    if !(mass.is_finite() && mass > 0.0) {
-        return Err(format!("invalid --mass {mass}: allowed a finite mass > 0 kg").into());
-    }
+    // The largest ships displace under 10⁹ kg.
+    crate::cli::check_flag("--mass", mass, 1e-3, 1e10, " kg")?;
     if let Some(z) = args.cog_z {
-        if !z.is_finite() {
-            return Err(format!("invalid --cog-z {z}: allowed a finite height in m").into());
-        }
+        crate::cli::check_flag("--cog-z", z, -1e4, 1e4, " m")?;
         cog = DVec3::new(cog.x, cog.y, z);
     }
     let report = mesh.validate(Some(&name))?;
     let inertia = inertia_tensor(&mesh, mass, cog, distribution);
     let hydrostatics = hydrostatic_report(&mesh, mass, cog, inertia, &HullForceParams::default())?;
+    let mut warnings = report.warnings;
+    warnings.extend(hydrostatic_warnings(&hydrostatics, &mesh));
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let out = StatsReport {
         name,
         triangles: mesh.len(),
         extent_m: report.extent.to_array(),
-        warnings: report.warnings,
+        warnings,
         hydrostatics,
     };
     println!("{}", serde_json::to_string_pretty(&out)?);

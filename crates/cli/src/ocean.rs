@@ -112,9 +112,9 @@ fn params_of(args: &OceanArgs) -> CliResult<OceanParams> {
 
 pub fn run(args: OceanArgs) -> CliResult {
     let params = params_of(&args)?;
-    if !args.time.is_finite() {
-        return Err(format!("invalid --time {}: allowed a finite time in s", args.time).into());
-    }
+    // The simulator's longest run: farther out the phases ω·t lose their precision.
+    let longest = aeolus_sim::world::model::MAX_DURATION;
+    crate::cli::check_flag("--time", args.time, -longest, longest, " s")?;
     if !(16..=4096).contains(&args.pixels) {
         return Err(format!("invalid --pixels {}: allowed [16, 4096]", args.pixels).into());
     }
@@ -124,9 +124,7 @@ pub fn run(args: OceanArgs) -> CliResult {
         let wavelength = 2.0 * std::f64::consts::PI * params.gravity / (omega_p * omega_p);
         (30.0 * wavelength).clamp(20.0, params.cascade_sizes[0])
     });
-    if !(extent.is_finite() && extent > 0.0 && extent <= 1e5) {
-        return Err(format!("invalid --extent {extent}: allowed a length in (0, 1e5] m").into());
-    }
+    crate::cli::check_flag("--extent", extent, 1.0, 1e5, " m")?;
     let samples = args.timing_samples.clamp(1, 10_000);
     let (ocean, report) = ocean_report(&params, args.time, samples)?;
     if let Some(path) = &args.heightmap {

@@ -53,9 +53,8 @@ pub fn run(args: RunArgs) -> CliResult {
         ),
     };
     if let Some(d) = args.duration {
-        if !(d.is_finite() && d >= 0.0) {
-            return Err(format!("invalid --duration {d}: allowed a finite time ≥ 0 s").into());
-        }
+        let longest = aeolus_sim::world::model::MAX_DURATION;
+        crate::cli::check_flag("--duration", d, 0.0, longest, " s")?;
         spec.duration = d;
     }
     if let Some(seed) = args.seed {
@@ -95,6 +94,9 @@ pub fn run(args: RunArgs) -> CliResult {
     });
     bar.finish_and_clear();
     let (world, summary) = result?;
+    for w in &world.model.warnings {
+        eprintln!("warning: {w}");
+    }
     if let Some(e) = world.sea.gpu_fallback() {
         eprintln!("warning: {e}; the ocean continued on the CPU");
     }

@@ -30,12 +30,9 @@ pub fn run(args: TerrainArgs) -> CliResult {
     if !(8..=2048).contains(&args.grid) {
         return Err(format!("invalid --grid {}: allowed [8, 2048]", args.grid).into());
     }
-    if !(args.size.is_finite() && args.size > 0.0) {
-        return Err(format!("invalid --size {}: allowed a length > 0 m", args.size).into());
-    }
-    if !(args.depth.is_finite() && args.depth > 0.0) {
-        return Err(format!("invalid --depth {}: allowed a depth > 0 m", args.depth).into());
-    }
+    crate::cli::check_flag("--size", args.size, 1.0, 1e5, " m")?;
+    // The deepest sea is under 11 km.
+    crate::cli::check_flag("--depth", args.depth, 0.1, 11_000.0, " m")?;
     let spec = IslandSpec {
         centre: [0.0, 0.0],
         size: args.size,

@@ -231,3 +231,41 @@ pub fn hydrostatic_report(
         pitch_period_s: period(inertia.y_axis.y, mass * g * gm_l),
     })
 }
+
+/// What is accepted but suspicious in a vessel's hydrostatics, one sentence each: a
+/// negative metacentric height (it capsizes), a centre of gravity above the hull's top, a
+/// freeboard under 2 % of the hull's depth.
+pub fn hydrostatic_warnings(report: &HydrostaticReport, mesh: &HullMesh) -> Vec<String> {
+    let top = mesh
+        .vertices
+        .iter()
+        .map(|v| v.z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let depth = top - report.keel_z_m;
+    let mut warnings = Vec::new();
+    if report.gm_t_m < 0.0 {
+        warnings.push(format!(
+            "unstable in roll: GM_T = {:.3} m < 0 (KG {:.3} m is above the metacentre): it capsizes",
+            report.gm_t_m, report.kg_m
+        ));
+    }
+    if report.gm_l_m < 0.0 {
+        warnings.push(format!(
+            "unstable in pitch: GM_L = {:.3} m < 0: it pitches over",
+            report.gm_l_m
+        ));
+    }
+    if report.kg_m > depth {
+        warnings.push(format!(
+            "the centre of gravity is {:.3} m above the keel, above the hull's top ({depth:.3} m)",
+            report.kg_m
+        ));
+    }
+    let freeboard = depth - report.draft_m;
+    if freeboard < 0.02 * depth {
+        warnings.push(format!(
+            "freeboard {freeboard:.3} m, under 2 % of the hull's depth {depth:.3} m: it floats awash"
+        ));
+    }
+    warnings
+}

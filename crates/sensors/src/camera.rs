@@ -280,6 +280,31 @@ pub struct PhenomenologicalDetector {
     pub box_noise_px: f64,
 }
 
+impl PhenomenologicalDetector {
+    /// Checks every constant against its bounds; the error names it under `prefix`
+    /// (`detector`).
+    pub fn validate(&self, prefix: &str) -> Result<(), SensorError> {
+        let f = |k: &str| format!("{prefix}.{k}");
+        check(&f("max_confidence"), self.max_confidence, 0.0, 1.0, "")?;
+        check(&f("half_size_px"), self.half_size_px, 0.0, 1e4, "px")?;
+        check(&f("size_width_px"), self.size_width_px, 1e-3, 1e4, "px")?;
+        check(&f("contrast_scale"), self.contrast_scale, 1e-6, 1.0, "")?;
+        check(&f("night_level"), self.night_level, 0.0, 1.0, "")?;
+        check(&f("cloud_loss"), self.cloud_loss, 0.0, 1.0, "")?;
+        check(&f("rain_loss"), self.rain_loss, 0.0, 1.0, "")?;
+        check(&f("snow_loss"), self.snow_loss, 0.0, 1.0, "")?;
+        check(&f("confidence_noise"), self.confidence_noise, 0.0, 1.0, "")?;
+        check(
+            &f("box_noise_relative"),
+            self.box_noise_relative,
+            0.0,
+            1.0,
+            "",
+        )?;
+        check(&f("box_noise_px"), self.box_noise_px, 0.0, 1e3, "px")
+    }
+}
+
 impl Default for PhenomenologicalDetector {
     fn default() -> Self {
         Self {

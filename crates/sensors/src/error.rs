@@ -37,9 +37,10 @@ pub(crate) fn check(
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
+        // Debug prints 1e300 as `1e300`, not as 301 digits.
         Err(SensorError::invalid(
             field,
-            value,
+            format!("{value:?}"),
             format!("a finite value in [{lo}, {hi}] {unit}"),
         ))
     }

@@ -40,6 +40,13 @@ pub enum SimError {
         #[source]
         source: SensorError,
     },
+    /// A task parameter (observation, rewards) is invalid.
+    #[error("{source}")]
+    Task {
+        /// The task crate's error (it names the key).
+        #[source]
+        source: aeolus_task::ParamError,
+    },
     /// A hull or force parameter is invalid.
     #[error("invalid `{key}`: {source}")]
     Hull {
@@ -138,6 +145,7 @@ impl SimError {
             Self::Invalid { .. }
             | Self::Sea { .. }
             | Self::Sensor { .. }
+            | Self::Task { .. }
             | Self::Hull { .. }
             | Self::Read { .. }
             | Self::Parse { .. } => ErrorKind::Config,
@@ -145,6 +153,12 @@ impl SimError {
             Self::Action { .. } | Self::ActionCount { .. } => ErrorKind::Action,
             Self::Recording(_) => ErrorKind::Output,
         }
+    }
+}
+
+impl From<aeolus_task::ParamError> for SimError {
+    fn from(source: aeolus_task::ParamError) -> Self {
+        Self::Task { source }
     }
 }
 

@@ -195,6 +195,11 @@ fn unphysical_values_are_refused_by_name() {
             Box::new(|s| s.vessels[0].start.y = f64::INFINITY),
         ),
         ("duration", Box::new(|s| s.duration = 1e300)),
+        ("weather.rain", Box::new(|s| s.weather.rain = f64::NAN)),
+        (
+            "weather.fog_visibility",
+            Box::new(|s| s.weather.fog_visibility = 0.0),
+        ),
         (
             "vessels[0].waypoints[0]",
             Box::new(|s| s.vessels[0].waypoints[0] = [1e12, 0.0]),
@@ -241,4 +246,48 @@ fn points_have_exactly_two_coordinates() {
     );
     // The shipped scenarios still read.
     assert!(parse_scenario(&text, "default.toml").is_ok());
+}
+
+#[test]
+fn a_vessel_too_heavy_to_float_is_refused_and_a_suspicious_one_warned_of() {
+    let dir = std::env::temp_dir().join(format!("aeolus-heavy-{}", std::process::id()));
+    aeolus_hull::library::write_builtin_vessels(&dir).unwrap();
+    let text = std::fs::read_to_string(dir.join("motorboat.toml")).unwrap();
+    let mass_line = text.lines().find(|l| l.starts_with("mass =")).unwrap();
+    std::fs::write(
+        dir.join("heavy.toml"),
+        text.replace(mass_line, "mass = 1e12"),
+    )
+    .unwrap();
+    let scenario = |vessel: &str, speed: f64| {
+        format!(
+            "duration = 1.0\n[sea.calm]\n[[vessels]]\nname = \"v\"\nvessel = \"{vessel}\"\n\
+             start = {{ x = 0.0, y = 0.0, heading_deg = 0.0, speed = {speed} }}\n\
+             controller = {{ kind = \"constant\", thrust = 0.0, yaw = 0.0 }}\n"
+        )
+    };
+    let spec = parse_scenario(&scenario("heavy.toml", 0.0), "heavy").unwrap();
+    let err = World::from_spec(&spec, &dir).unwrap_err().to_string();
+    assert!(
+        err.contains("vessels[0].vessel") && err.contains("sinks"),
+        "{err}"
+    );
+    // Its own file floats, with no warning; started at 60 m/s (over twice its 25 m/s
+    // top speed) it is accepted with a warning that names the key.
+    let spec = parse_scenario(&scenario("motorboat.toml", 0.0), "ok").unwrap();
+    assert!(
+        World::from_spec(&spec, &dir)
+            .unwrap()
+            .model
+            .warnings
+            .is_empty()
+    );
+    let spec = parse_scenario(&scenario("motorboat.toml", 60.0), "fast").unwrap();
+    let warnings = &World::from_spec(&spec, &dir).unwrap().model.warnings;
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0].contains("vessels[0].start.speed"),
+        "{warnings:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

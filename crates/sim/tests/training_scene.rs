@@ -189,6 +189,29 @@ fn bad_scene_parameters_name_their_field() {
     assert!(err.contains("`area_size`") && err.contains("3125"), "{err}");
     let bad: Result<TrainingSpec, _> = toml::from_str("grid = 2\nagents = 3");
     assert!(bad.unwrap_err().to_string().contains("agents"));
+    // Every table's numbers are checked: NaN, infinities and out-of-range values name
+    // their key and what is allowed, before anything is built.
+    for (table, key, value) in [
+        ("rewards", "reward_scale", "nan"),
+        ("rewards", "collision", "1.0"),
+        ("rewards", "speed_margin", "inf"),
+        ("observation", "max_speed_ratio", "nan"),
+        ("observation", "max_distance_ratio", "0.0"),
+        ("detector", "rain_loss", "nan"),
+        ("detector", "max_confidence", "2.0"),
+        ("weather", "rain", "nan"),
+        ("hull_forces", "drag_scale", "nan"),
+    ] {
+        let text = format!("grid = 1\n[{table}]\n{key} = {value}\n");
+        let spec: TrainingSpec = toml::from_str(&text).unwrap();
+        let err = TrainingScene::new(&spec, Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(key) && err.contains("allowed"),
+            "{table}.{key} = {value}: {err}"
+        );
+    }
 }
 
 #[test]

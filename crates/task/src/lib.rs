@@ -27,10 +27,12 @@
 
 #![warn(missing_docs)]
 
+pub mod error;
 pub mod observation;
 pub mod outcome;
 pub mod reward;
 
+pub use error::ParamError;
 pub use observation::{
     LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, Slice, observe,
     signed_angle,

@@ -5,6 +5,8 @@ use aeolus_sensors::{SonarReturn, Track};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::error::{ParamError, check};
+
 /// Version of the observation layout; it changes whenever a slice is added, removed,
 /// reordered or rescaled, so that a trained policy can refuse an observation it was not
 /// trained on.
@@ -34,6 +36,27 @@ impl Default for ObservationSpec {
 }
 
 impl ObservationSpec {
+    /// Checks every field against its bounds; the error names it under `prefix`
+    /// (`observation`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        if self.max_tracks > 64 {
+            return Err(ParamError {
+                key: format!("{prefix}.max_tracks"),
+                value: self.max_tracks.to_string(),
+                allowed: "0 to 64".into(),
+            });
+        }
+        let key = |k: &str| format!("{prefix}.{k}");
+        check(
+            key("max_distance_ratio"),
+            self.max_distance_ratio,
+            0.1,
+            1e3,
+            "",
+        )?;
+        check(key("max_speed_ratio"), self.max_speed_ratio, 0.1, 1e3, "")
+    }
+
     /// The fill of an empty track slot: the largest distance ratio, dead ahead, at rest —
     /// a target as far as a target can be, so that "nothing" reads as "far away".
     pub fn empty_track(&self) -> [f32; 4] {

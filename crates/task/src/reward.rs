@@ -13,6 +13,8 @@ use aeolus_sensors::{SonarReturn, Track};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::error::{ParamError, check};
+
 /// The reward constants of Table 1. Every field has a default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -45,6 +47,30 @@ impl Default for RewardParams {
             waypoint: 3.0,
             speed_margin: None,
         }
+    }
+}
+
+impl RewardParams {
+    /// Checks every constant against its bounds; the error names it under `prefix`
+    /// (`rewards`). Rewards carry their sign: penalties are ≤ 0, bonuses ≥ 0.
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        let key = |k: &str| format!("{prefix}.{k}");
+        check(key("reward_scale"), self.reward_scale, 0.0, 100.0, "")?;
+        check(key("penalty_scale"), self.penalty_scale, 0.0, 100.0, "")?;
+        check(key("safety_time"), self.safety_time, 0.01, 1e4, " s")?;
+        check(key("collision"), self.collision, -100.0, 0.0, "")?;
+        check(
+            key("collision_terminal"),
+            self.collision_terminal,
+            -1e4,
+            0.0,
+            "",
+        )?;
+        check(key("waypoint"), self.waypoint, 0.0, 1e4, "")?;
+        if let Some(margin) = self.speed_margin {
+            check(key("speed_margin"), margin, 1e-3, 100.0, " m/s")?;
+        }
+        Ok(())
     }
 }
 

@@ -193,13 +193,9 @@ impl TrainingSpec {
             c.validate("camera")?;
         }
         self.weather.validate("weather")?;
-        if self.observation.max_tracks > 64 {
-            return bad(
-                "observation.max_tracks",
-                self.observation.max_tracks.to_string(),
-                "0 to 64",
-            );
-        }
+        self.detector.validate("detector")?;
+        self.observation.validate("observation")?;
+        self.rewards.validate("rewards")?;
         Ok(())
     }
 

@@ -10,27 +10,38 @@
 
 use rapier3d::parry::query::PointQuery;
 use rapier3d::parry::shape::{ConvexPolyhedron, Shape};
-use rapier3d::parry::transformation::try_convex_hull;
 use rapier3d::prelude::Vec3;
 
 /// Default of [`crate::world::ScenarioSpec::collision_tolerance`], m: a tenth of the built-in
 /// hulls' vertex spacing near the waterline, far below any terrain cell.
 pub const DEFAULT_COLLISION_TOLERANCE: f64 = 0.05;
 
-/// A convex polytope inscribed in the convex hull of `points`, such that
-/// no vertex of that hull lies farther than `tolerance` m outside it: greedy refinement
-/// from the extreme points along 13 axes, adding the farthest outlier until none is
-/// farther than `tolerance`. `None` if the points span no volume.
-///
-/// The result is a subset of the hull's vertices, so the simplified shape is contained in
-/// the full one: it touches terrain at most `tolerance` later, never earlier.
-pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<ConvexPolyhedron> {
-    let (hull, faces) = try_convex_hull(points).ok()?;
-    if hull.len() < 4 {
-        return None;
+/// Why a mesh has no collision hull.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoHull {
+    /// Its points span no volume: they lie in a plane, on a line or at one point.
+    Flat,
+}
+
+impl std::fmt::Display for NoHull {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Flat => f.write_str("its points span no volume (a flat or degenerate mesh)"),
+        }
     }
-    // Extreme points along the axes and the diagonals seed a polytope with volume (the
-    // full hull has volume, so some four of them are not coplanar).
+}
+
+/// A convex polytope inscribed in the convex hull of `points`, such that no point lies
+/// farther than `tolerance` m outside it: greedy refinement from the extreme points along
+/// 26 directions, adding the farthest outlier until none is farther than `tolerance`.
+///
+/// The result's vertices are some of the points, so the simplified shape is contained in
+/// the full hull: it touches terrain at most `tolerance` later, never earlier. The full
+/// hull is never built: a point inside the polytope stays inside as it grows, so each
+/// round measures only the points still outside, and a mesh of a million triangles (whose
+/// exact hull has hundreds of thousands of vertices, beyond f32's robust reach) costs a
+/// few passes over its points.
+pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Result<ConvexPolyhedron, NoHull> {
     let mut chosen: Vec<Vec3> = Vec::new();
     for x in -1..=1 {
         for y in -1..=1 {
@@ -39,32 +50,69 @@ pub fn collision_hull(points: &[Vec3], tolerance: f64) -> Option<ConvexPolyhedro
                 if d == Vec3::ZERO {
                     continue;
                 }
-                let extreme = hull
+                let extreme = points
                     .iter()
                     .copied()
-                    .max_by(|a, b| a.dot(d).total_cmp(&b.dot(d)))?;
+                    .max_by(|a, b| a.dot(d).total_cmp(&b.dot(d)))
+                    .ok_or(NoHull::Flat)?;
                 if !chosen.contains(&extreme) {
                     chosen.push(extreme);
                 }
             }
         }
     }
-    let full = ConvexPolyhedron::from_convex_mesh(hull.clone(), &faces)?;
-    let size = full.local_aabb().extents().max_element();
-    if full.mass_properties(1.0).mass() <= 1e-9 * size * size * size {
-        return None;
-    }
+    let directions: Vec<Vec3> = chosen.iter().map(|p| *p - centre(&chosen)).collect();
+    let mut outside: Vec<Vec3> = points.to_vec();
     loop {
-        let shape = ConvexPolyhedron::from_convex_hull(&chosen)?;
-        let (worst, distance) = hull
-            .iter()
-            .map(|p| (*p, shape.distance_to_local_point(*p, true)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))?;
-        if f64::from(distance) <= tolerance || chosen.contains(&worst) {
-            return Some(shape);
+        let shape = ConvexPolyhedron::from_convex_hull(&chosen).ok_or(NoHull::Flat)?;
+        let size = shape.local_aabb().extents().max_element();
+        if shape.mass_properties(1.0).mass() <= 1e-9 * size * size * size {
+            return Err(NoHull::Flat);
         }
-        chosen.push(worst);
+        // The worst outlier, and while many points are out, the worst in each of the 26
+        // directions from the centre too: far-apart outliers, each needing a vertex, are
+        // added in one round.
+        let many = outside.len() > MANY;
+        let mut worst =
+            vec![(Vec3::ZERO, f32::NEG_INFINITY); if many { directions.len() } else { 1 }];
+        let c = centre(&chosen);
+        outside.retain(|p| {
+            let d = shape.distance_to_local_point(*p, true);
+            let bin = if many { sector(&directions, *p - c) } else { 0 };
+            if d > worst[bin].1 {
+                worst[bin] = (*p, d);
+            }
+            f64::from(d) > tolerance
+        });
+        let before = chosen.len();
+        for (p, d) in worst {
+            if f64::from(d) > tolerance && !chosen.contains(&p) {
+                chosen.push(p);
+            }
+        }
+        if outside.is_empty() || chosen.len() == before {
+            return Ok(shape);
+        }
     }
+}
+
+/// Above this many points outside, a round adds an outlier per direction.
+const MANY: usize = 10_000;
+
+fn centre(points: &[Vec3]) -> Vec3 {
+    points.iter().copied().sum::<Vec3>() / points.len().max(1) as f32
+}
+
+/// The index of the direction `v` is most along.
+fn sector(directions: &[Vec3], v: Vec3) -> usize {
+    let mut best = (0, f32::NEG_INFINITY);
+    for (k, d) in directions.iter().enumerate() {
+        let along = d.dot(v);
+        if along > best.1 {
+            best = (k, along);
+        }
+    }
+    best.0
 }
 
 #[cfg(test)]
@@ -149,10 +197,34 @@ mod tests {
     }
 
     #[test]
+    fn a_finely_tessellated_ellipsoid_is_covered_without_its_exact_hull() {
+        // 300 000 points, every one a vertex of the exact convex hull (the case where
+        // building that hull in f32 fails): the polytope still covers them within 5 cm.
+        let (nu, nv) = (600, 500);
+        let mut points = Vec::with_capacity(nu * nv);
+        for j in 0..nv {
+            let theta = std::f32::consts::PI * (j as f32 + 0.5) / nv as f32;
+            for i in 0..nu {
+                let phi = std::f32::consts::TAU * i as f32 / nu as f32;
+                points.push(Vec3::new(
+                    5.0 * theta.sin() * phi.cos(),
+                    2.0 * theta.sin() * phi.sin(),
+                    theta.cos(),
+                ));
+            }
+        }
+        let v = collision_hull(&points, 0.05).unwrap().points().to_vec();
+        assert!(v.len() < 1000, "{} vertices", v.len());
+        let sample: Vec<Vec3> = points.iter().step_by(97).copied().collect();
+        assert!(outside(&sample, &v) <= 0.05 + 1e-5);
+        assert!(v.iter().all(|p| points.contains(p)));
+    }
+
+    #[test]
     fn flat_points_have_no_collision_hull() {
         let points: Vec<Vec3> = (0..20)
             .map(|i| Vec3::new(i as f32, (i * i % 7) as f32, 0.0))
             .collect();
-        assert!(collision_hull(&points, 0.01).is_none());
+        assert_eq!(collision_hull(&points, 0.01).err(), Some(NoHull::Flat));
     }
 }

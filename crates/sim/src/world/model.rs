@@ -8,6 +8,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use aeolus_hull::hydrostatics::{hydrostatic_report, hydrostatic_warnings};
 use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{Action, Vessel};
 use aeolus_sensors::TerrainCells;
@@ -63,6 +64,9 @@ pub struct WorldModel {
     pub region_margin: f64,
     /// Depth of the flat seabed the islands and walls stand on, m.
     pub seabed: f64,
+    /// What the scenario holds that is accepted but suspicious, one sentence each naming
+    /// its key (the command line prints them).
+    pub warnings: Vec<String>,
 }
 
 /// One island: its heights, its heightfield collider and the cell maxima the sensors'
@@ -166,7 +170,7 @@ impl WorldModel {
             .enumerate()
             .map(|(k, wall)| compile_wall(k, wall, seabed))
             .collect::<Result<Vec<_>, _>>()?;
-        let vessels = compile_vessels(spec, base, &islands)?;
+        let (vessels, warnings) = compile_vessels(spec, base, &islands)?;
         let fastest = vessels
             .iter()
             .map(|v| v.vessel.spec.max_speed)
@@ -184,6 +188,7 @@ impl WorldModel {
             ccd,
             region_margin,
             seabed,
+            warnings,
         }))
     }
 
@@ -227,7 +232,7 @@ fn check_scalars(spec: &ScenarioSpec) -> Result<(), SimError> {
     if !(spec.duration.is_finite() && (0.0..=MAX_DURATION).contains(&spec.duration)) {
         return Err(SimError::invalid(
             "duration",
-            format!("{} s: allowed [0, {MAX_DURATION:e}] s", spec.duration),
+            format!("{:?} s: allowed [0, {MAX_DURATION:e}] s", spec.duration),
         ));
     }
     if let SeaSpec::Calm {
@@ -238,16 +243,17 @@ fn check_scalars(spec: &ScenarioSpec) -> Result<(), SimError> {
         if !(wind_speed.is_finite() && (0.0..=MAX_WIND_SPEED).contains(&wind_speed)) {
             return Err(SimError::invalid(
                 "sea.calm.wind_speed",
-                format!("{wind_speed} m/s: allowed [0, {MAX_WIND_SPEED}] m/s"),
+                format!("{wind_speed:?} m/s: allowed [0, {MAX_WIND_SPEED}] m/s"),
             ));
         }
         if !(wind_direction_deg.is_finite() && wind_direction_deg.abs() <= 3600.0) {
             return Err(SimError::invalid(
                 "sea.calm.wind_direction_deg",
-                format!("{wind_direction_deg}°: allowed [−3600, 3600]°"),
+                format!("{wind_direction_deg:?}°: allowed [−3600, 3600]°"),
             ));
         }
     }
+    spec.weather.validate("weather")?;
     spec.hull_forces
         .validate()
         .map_err(|source| SimError::Hull {
@@ -397,13 +403,17 @@ struct Hull {
     reach: f64,
     /// Largest horizontal distance of a vertex from the centre of gravity, m.
     radius: f64,
+    /// What is suspicious in its hydrostatics (it is accepted).
+    warnings: Vec<String>,
 }
 
+/// The vessels, and the warnings about what is suspicious in them.
 fn compile_vessels(
     spec: &ScenarioSpec,
     base: &Path,
     islands: &[IslandModel],
-) -> Result<Vec<VesselModel>, SimError> {
+) -> Result<(Vec<VesselModel>, Vec<String>), SimError> {
+    let mut warnings = Vec::new();
     // The training scene's vessels share one file: it is loaded and hulled once.
     let mut hulls: HashMap<PathBuf, Hull> = HashMap::new();
     let mut vessels: Vec<VesselModel> = Vec::with_capacity(spec.vessels.len());
@@ -420,13 +430,28 @@ fn compile_vessels(
         let hull = match hulls.get(&entry.vessel) {
             Some(h) => h.clone(),
             None => {
-                let h = load_hull(&entry.vessel, base, spec.collision_tolerance)
+                let h = load_hull(&entry.vessel, base, spec)
                     .map_err(|e| e.at(&key("vessel"), &entry.vessel))?;
+                for w in &h.warnings {
+                    warnings.push(format!(
+                        "{}: vessel `{}`: {w}",
+                        key("vessel"),
+                        entry.vessel.display()
+                    ));
+                }
                 hulls.insert(entry.vessel.clone(), h.clone());
                 h
             }
         };
         check_start(i, entry, &hull, &spec.vessels, &reaches, islands)?;
+        let top = hull.vessel.spec.max_speed;
+        if entry.start.speed.abs() > 2.0 * top {
+            warnings.push(format!(
+                "{}: {} m/s, more than twice the vessel's top speed {top} m/s",
+                key("start.speed"),
+                entry.start.speed
+            ));
+        }
         let pilot = compile_pilot(
             &entry.controller,
             &key("controller"),
@@ -445,7 +470,7 @@ fn compile_vessels(
             pilot,
         });
     }
-    Ok(vessels)
+    Ok((vessels, warnings))
 }
 
 /// Waypoints must be finite and in water deeper than 1 m: one on land cannot be reached.
@@ -537,7 +562,7 @@ fn check_start(
 /// Why a hull could not be loaded, before the key is known.
 enum HullLoad {
     Vessel(aeolus_hull::HullError),
-    Flat,
+    NoHull(super::collision_hull::NoHull),
 }
 
 impl HullLoad {
@@ -549,20 +574,22 @@ impl HullLoad {
                 vessel,
                 source,
             },
-            Self::Flat => SimError::Vessel {
+            Self::NoHull(why) => SimError::Vessel {
                 key: key.into(),
                 vessel,
                 source: aeolus_hull::HullError::InvalidMesh {
                     name: None,
-                    reason: "its hull has no convex hull (flat mesh?)".into(),
+                    reason: format!("no collision hull: {why}"),
                 },
             },
         }
     }
 }
 
-/// A vessel by built-in name, else by file relative to `base`, with its collision hull.
-fn load_hull(name: &Path, base: &Path, tolerance: f64) -> Result<Hull, HullLoad> {
+/// A vessel by built-in name, else by file relative to `base`, with its collision hull; one
+/// that sinks in the scenario's water is refused, as `aeolus hull stats` refuses it.
+fn load_hull(name: &Path, base: &Path, spec: &ScenarioSpec) -> Result<Hull, HullLoad> {
+    let tolerance = spec.collision_tolerance;
     let key = name.to_string_lossy();
     let vessel = match builtin_vessels().into_iter().find(|b| b.spec.name == key) {
         Some(b) => {
@@ -572,7 +599,7 @@ fn load_hull(name: &Path, base: &Path, tolerance: f64) -> Result<Hull, HullLoad>
         None => Vessel::load(&base.join(name)).map_err(HullLoad::Vessel)?,
     };
     let points: Vec<Vec3> = vessel.mesh.vertices.iter().map(|v| v.as_vec3()).collect();
-    let shape = SharedShape::new(collision_hull(&points, tolerance).ok_or(HullLoad::Flat)?);
+    let shape = SharedShape::new(collision_hull(&points, tolerance).map_err(HullLoad::NoHull)?);
     let horizontal = |origin: glam::DVec3| {
         vessel
             .mesh
@@ -582,11 +609,16 @@ fn load_hull(name: &Path, base: &Path, tolerance: f64) -> Result<Hull, HullLoad>
             .fold(0.0, f64::max)
     };
     let (reach, radius) = (horizontal(glam::DVec3::ZERO), horizontal(vessel.cog));
+    let v = &vessel;
+    let report = hydrostatic_report(&v.mesh, v.spec.mass, v.cog, v.inertia, &spec.hull_forces)
+        .map_err(HullLoad::Vessel)?;
+    let warnings = hydrostatic_warnings(&report, &v.mesh);
     Ok(Hull {
         vessel: Arc::new(vessel),
         shape,
         reach,
         radius,
+        warnings,
     })
 }
 
