@@ -87,12 +87,7 @@ pub struct OceanArgs {
 
 fn params_of(args: &OceanArgs) -> CliResult<OceanParams> {
     let mut p = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            toml::from_str::<OceanParams>(&text)
-                .map_err(|e| format!("in `{}`: {e}", path.display()))?
-        }
+        Some(path) => aeolus_sim::scenario_file::load_toml::<OceanParams>(path)?,
         None => OceanParams::default(),
     };
     if let Some(s) = args.spectrum {

@@ -46,6 +46,9 @@ fn one() -> f64 {
     1.0
 }
 
+/// The largest vessel file read, bytes.
+pub const MAX_TOML_BYTES: u64 = 1 << 20;
+
 /// A loaded vessel: its spec, mesh and derived mass properties.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vessel {
@@ -64,9 +67,17 @@ pub struct Vessel {
 impl Vessel {
     /// Reads a vessel TOML file and its mesh; errors name the file and the key.
     pub fn load(path: &Path) -> Result<Self, HullError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HullError::Load {
+        let load = |reason: String| HullError::Load {
             path: path.display().to_string(),
-            reason: e.to_string(),
+            reason,
+        };
+        let bytes =
+            crate::load::read_limited(path, MAX_TOML_BYTES).map_err(|e| load(e.to_string()))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            load(format!(
+                "not a text file: byte {} is not UTF-8",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
         let spec: VesselSpec = toml::from_str(&text).map_err(|e| HullError::Load {
             path: path.display().to_string(),

@@ -157,3 +157,64 @@ fn the_wigley_hull_displaces_four_ninths_of_lbt() {
         wp.area
     );
 }
+
+#[test]
+fn broken_files_say_what_is_wrong_and_where() {
+    let dir = std::env::temp_dir().join(format!("aeolus-hull-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let load = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        load_mesh(&path, UpAxis::Z, 1.0).unwrap_err().to_string()
+    };
+    // The cube as OBJ, with its eighth vertex (line 9, after the comment lines) NaN: the
+    // error numbers the vertex as the file does, not as the loader reorders it.
+    let cube_path = dir.join("cube.obj");
+    write_obj(&cube(), &cube_path, "cube").unwrap();
+    let text = std::fs::read_to_string(&cube_path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let eighth = lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("v "))
+        .nth(7)
+        .map(|(i, _)| i)
+        .unwrap();
+    lines[eighth] = "v 1.0 nan 0.5".into();
+    let err = load("nan.obj", lines.join("\n").as_bytes());
+    assert!(
+        err.contains(&format!("line {}", eighth + 1)) && err.contains("vertex 8 is not finite"),
+        "{err}"
+    );
+    // A face that names a vertex not defined, a vertex with two coordinates, binary bytes.
+    let err = load("face.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+    assert!(err.contains("line 4") && err.contains("vertex 7"), "{err}");
+    let err = load("short.obj", b"v 0 0 0\nv 1 0\n");
+    assert!(err.contains("line 2") && err.contains("vertex 2"), "{err}");
+    let garbage: Vec<u8> = (0..4096u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 24) as u8)
+        .collect();
+    let err = load("garbage.obj", &garbage);
+    assert!(err.contains("UTF-8") || err.contains("line"), "{err}");
+    // A binary STL cut short: how many triangles it declares and how many bytes it has.
+    let stl = dir.join("w.stl");
+    let tris: Vec<stl_io::Triangle> = (0..cube().len())
+        .map(|t| stl_io::Triangle {
+            normal: stl_io::Normal::new([0.0, 0.0, 0.0]),
+            vertices: cube()
+                .corners(t)
+                .map(|v| stl_io::Vertex::new([v.x as f32, v.y as f32, v.z as f32])),
+        })
+        .collect();
+    stl_io::write_stl(&mut std::fs::File::create(&stl).unwrap(), tris.iter()).unwrap();
+    let whole = std::fs::read(&stl).unwrap();
+    let err = load("cut.stl", &whole[..whole.len() - 30]);
+    let count = tris.len();
+    assert!(
+        err.contains("truncated") && err.contains(&format!("{count} triangles")),
+        "{err}"
+    );
+    let err = load("tiny.stl", b"\x00\x01");
+    assert!(err.contains("84-byte header"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -51,6 +51,7 @@ def test_a_reset_is_the_scene_built_fresh_with_that_seed(small_config):
     # the configuration's own seed is the scene the constructor built.
     env = aeolus.VecEnv(**small_config, seed=4)
     first = env.scene.observations().copy()
+    np.testing.assert_array_equal(env.reset()[0], first)  # the configuration's seed
     actions = np.tile([[0.9, -0.2]], (env.num_envs, 1))
     after = [env.step(actions)[0].copy() for _ in range(5)]
     env.reset(seed=11)
@@ -71,3 +72,65 @@ def test_a_nan_option_names_its_key_and_a_bad_seed_does_not_poison_later_resets(
         env.reset(seed=2**64)
     # The last good seed still holds.
     np.testing.assert_array_equal(env.reset()[0], first)
+
+
+def _envs(small_config):
+    """One of each environment, and an action for it."""
+    from aeolus.encounter import EncounterEnv
+    from aeolus.parallel import parallel_env
+
+    vec = aeolus.VecEnv(**small_config)
+    par = parallel_env(**small_config)
+    return [
+        (vec, np.zeros((vec.num_envs, 2))),
+        (aeolus.WaypointEnv(), np.zeros(2)),
+        (par, {a: np.zeros(2) for a in par.possible_agents}),
+        (EncounterEnv("imazu"), np.zeros(2)),
+    ]
+
+
+def test_stepping_before_reset_or_after_close_says_so(small_config):
+    from gymnasium.error import ClosedEnvironmentError, ResetNeeded
+
+    for env, action in _envs(small_config):
+        name = type(env).__name__
+        with pytest.raises(ResetNeeded, match=f"{name}.step\\(\\) before reset"):
+            env.step(action)
+        env.reset(seed=0)
+        env.step(action)
+        env.close()
+        with pytest.raises(ClosedEnvironmentError, match="after close"):
+            env.step(action)
+        with pytest.raises(ClosedEnvironmentError, match="after close"):
+            env.reset(seed=0)
+        env.close()  # twice is allowed
+
+
+def test_two_threads_in_one_environment_get_a_clear_error(small_config):
+    import threading
+
+    env = aeolus.VecEnv(**small_config)
+    env.reset(seed=0)
+    actions = np.zeros((env.num_envs, 2))
+    # Deterministically: while one call is inside, another is refused by name.
+    with env._guard.call("step"):
+        with pytest.raises(RuntimeError, match="another thread is inside this environment"):
+            env.step(actions)
+    # Four threads stepping at once: every failure is that error, never pyo3's "Already
+    # borrowed", and the environment still steps afterwards.
+    errors: list[BaseException] = []
+
+    def hammer():
+        for _ in range(20):
+            try:
+                env.step(actions)
+            except RuntimeError as e:
+                errors.append(e)
+
+    threads = [threading.Thread(target=hammer) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all("another thread is inside" in str(e) for e in errors), errors[:1]
+    env.step(actions)

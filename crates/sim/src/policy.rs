@@ -125,10 +125,12 @@ impl Policy {
     /// (a missing tensor, a shape that does not chain, another layout version).
     pub fn load(path: &Path) -> Result<Self, PolicyError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| PolicyError::Read {
-            path: name.clone(),
-            source,
-        })?;
+        // A policy of a few wide layers is megabytes; 1 GiB bounds a mistaken input.
+        let bytes =
+            aeolus_hull::load::read_limited(path, 1 << 30).map_err(|source| PolicyError::Read {
+                path: name.clone(),
+                source,
+            })?;
         Self::from_bytes(&bytes, &name)
     }
 

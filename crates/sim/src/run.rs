@@ -30,10 +30,11 @@ pub struct VesselSummary {
     pub vessel_collisions: usize,
     /// Collisions with terrain (contacts begun).
     pub terrain_collisions: usize,
-    /// Smallest distance between body origins to each other vessel, m.
+    /// Smallest distance between body origins to each other vessel, m (to the
+    /// [`NEAREST_PAIRS`] nearest in a run of more than [`ALL_PAIRS_UP_TO`] vessels).
     pub min_separation_m: BTreeMap<String, f64>,
-    /// The closest point of approach to each other vessel: when, s, and how far between
-    /// body origins, m.
+    /// The closest point of approach to each other vessel (the same ones): when, s, and
+    /// how far between body origins, m.
     pub cpa: BTreeMap<String, Cpa>,
     /// The vessels it touched, in the order of first contact.
     pub collided_with: Vec<String>,
@@ -42,6 +43,13 @@ pub struct VesselSummary {
     /// Final position (east, north, up), m.
     pub final_position_m: [f64; 3],
 }
+
+/// Runs of up to this many vessels summarise every pair; larger ones, whose pairs would
+/// grow as the square (35 MB of JSON for 1000 vessels), each vessel's nearest few.
+pub const ALL_PAIRS_UP_TO: usize = 32;
+
+/// Others summarised per vessel beyond [`ALL_PAIRS_UP_TO`] vessels: the nearest at CPA.
+pub const NEAREST_PAIRS: usize = 5;
 
 /// A closest point of approach.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
@@ -70,6 +78,9 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     /// Simulated seconds per wall-clock second.
     pub real_time_factor: f64,
+    /// Which other vessels each vessel's `min_separation_m` and `cpa` hold: `all`, or
+    /// `nearest 5` in a run of more than [`ALL_PAIRS_UP_TO`] vessels.
+    pub pairs: String,
     /// Per vessel, by name.
     pub vessels: BTreeMap<String, VesselSummary>,
 }
@@ -199,35 +210,46 @@ pub fn run_scenario_with(
         } else {
             f64::INFINITY
         },
+        pairs: if world.vessels.len() > ALL_PAIRS_UP_TO {
+            format!("nearest {NEAREST_PAIRS}")
+        } else {
+            "all".into()
+        },
         vessels,
     };
     Ok((world, summary))
 }
 
-/// The running totals behind each vessel's [`VesselSummary`].
+/// The running totals behind each vessel's [`VesselSummary`]; the pairs in flat n × n
+/// arrays (row: the vessel, column: the other).
 struct Tally {
     summaries: Vec<VesselSummary>,
     last: Vec<DVec3>,
     was_colliding: Vec<CollisionFlags>,
     speed_sum: Vec<f64>,
+    cpa: Vec<Cpa>,
 }
 
 impl Tally {
     fn new(world: &World) -> Self {
         let n = world.vessels.len();
+        let far = Cpa {
+            time_s: world.time,
+            distance_m: f64::INFINITY,
+        };
         Self {
             summaries: vec![VesselSummary::default(); n],
             last: (0..n).map(|i| world.body_state(i).position).collect(),
             was_colliding: vec![CollisionFlags::default(); n],
             speed_sum: vec![0.0; n],
+            cpa: vec![far; n * n],
         }
     }
 
     /// Adds the step just taken: distance, speeds, attitude, contacts begun, separations.
     fn add_step(&mut self, world: &World) {
-        let states: Vec<_> = (0..world.vessels.len())
-            .map(|i| world.body_state(i))
-            .collect();
+        let n = world.vessels.len();
+        let states: Vec<_> = (0..n).map(|i| world.body_state(i)).collect();
         for (i, s) in states.iter().enumerate() {
             let sum = &mut self.summaries[i];
             sum.distance_m += (s.position - self.last[i]).truncate().length();
@@ -243,24 +265,13 @@ impl Tally {
             sum.terrain_collisions += usize::from(flags.terrain && !was.terrain);
             self.was_colliding[i] = flags;
             for (j, other) in states.iter().enumerate() {
-                if j != i {
-                    let gap = (s.position - other.position).length();
-                    let name = &world.vessels[j].name;
-                    let entry = sum
-                        .min_separation_m
-                        .entry(name.clone())
-                        .or_insert(f64::INFINITY);
-                    *entry = entry.min(gap);
-                    let cpa = sum.cpa.entry(name.clone()).or_insert(Cpa {
+                let gap = (s.position - other.position).length();
+                let cpa = &mut self.cpa[i * n + j];
+                if j != i && gap < cpa.distance_m {
+                    *cpa = Cpa {
                         time_s: world.time,
-                        distance_m: f64::INFINITY,
-                    });
-                    if gap < cpa.distance_m {
-                        *cpa = Cpa {
-                            time_s: world.time,
-                            distance_m: gap,
-                        };
-                    }
+                        distance_m: gap,
+                    };
                 }
             }
         }
@@ -297,6 +308,19 @@ impl Tally {
             };
             sum.waypoints_reached = pilots.waypoints_reached(i);
             sum.final_position_m = world.body_state(i).position.to_array();
+            let n = world.vessels.len();
+            // No step, no separation to report.
+            let mut others: Vec<usize> = (0..n).filter(|&j| j != i && steps > 0).collect();
+            if n > ALL_PAIRS_UP_TO {
+                let row = &self.cpa[i * n..(i + 1) * n];
+                others.sort_by(|&a, &b| row[a].distance_m.total_cmp(&row[b].distance_m));
+                others.truncate(NEAREST_PAIRS);
+            }
+            for j in others {
+                let (name, cpa) = (&world.vessels[j].name, self.cpa[i * n + j]);
+                sum.min_separation_m.insert(name.clone(), cpa.distance_m);
+                sum.cpa.insert(name.clone(), cpa);
+            }
             vessels.insert(world.vessels[i].name.clone(), sum);
         }
         vessels

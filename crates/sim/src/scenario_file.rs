@@ -31,11 +31,25 @@ pub fn parse_toml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, Si
     })
 }
 
-/// Reads and parses a TOML configuration file (a scenario, a training scene).
+/// The largest configuration file read, bytes (the biggest shipped suite is 40 kB).
+pub const MAX_CONFIG_BYTES: u64 = 16 << 20;
+
+/// Reads and parses a TOML configuration file (a scenario, a training scene), refusing one
+/// longer than [`MAX_CONFIG_BYTES`] or not UTF-8.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, SimError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SimError::Read {
+    let read = |source| SimError::Read {
         path: path.to_path_buf(),
         source,
+    };
+    let bytes = aeolus_hull::load::read_limited(path, MAX_CONFIG_BYTES).map_err(read)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        read(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "not a text file: byte {} is not UTF-8",
+                e.utf8_error().valid_up_to()
+            ),
+        ))
     })?;
     parse_toml(&text, &path.display().to_string())
 }

@@ -291,3 +291,36 @@ fn a_vessel_too_heavy_to_float_is_refused_and_a_suspicious_one_warned_of() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_large_fleet_summarises_each_vessels_nearest_pairs_only() {
+    // 40 boats on a 60 m grid: more than ALL_PAIRS_UP_TO, so each names its 5 nearest
+    // (a boat's neighbours along the row and the column, 60 m away, come first).
+    let mut text = String::from("duration = 0.5\n[sea.calm]\n");
+    for k in 0..40 {
+        let (x, y) = ((k % 8) as f64 * 60.0, (k / 8) as f64 * 60.0);
+        text += &format!(
+            "[[vessels]]\nname = \"v{k}\"\nvessel = \"motorboat\"\n\
+             start = {{ x = {x}, y = {y}, heading_deg = 0.0, speed = 0.0 }}\n\
+             controller = {{ kind = \"constant\", thrust = 0.0, yaw = 0.0 }}\n"
+        );
+    }
+    let spec = parse_scenario(&text, "fleet").unwrap();
+    let (_, summary) = run_scenario(&spec, Path::new("."), |_, _| {}).unwrap();
+    assert_eq!(summary.pairs, "nearest 5");
+    for (name, v) in &summary.vessels {
+        assert_eq!(v.cpa.len(), aeolus_sim::run::NEAREST_PAIRS, "{name}");
+        let gaps: Vec<f64> = v.min_separation_m.values().copied().collect();
+        assert!(gaps.iter().all(|g| (55.0..130.0).contains(g)), "{name}: {gaps:?}");
+    }
+    let v9 = &summary.vessels["v9"]; // inside the grid: four neighbours at 60 m
+    let near = v9.min_separation_m.values().filter(|g| (**g - 60.0).abs() < 1.0);
+    assert_eq!(near.count(), 4, "{:?}", v9.min_separation_m);
+    // A run of two vessels names every pair.
+    let spec = parse_scenario(DEFAULT_SCENARIO, "default").unwrap();
+    let mut spec = spec;
+    spec.duration = 0.5;
+    let (_, summary) = run_scenario(&spec, Path::new("."), |_, _| {}).unwrap();
+    assert_eq!(summary.pairs, "all");
+    assert_eq!(summary.vessels["ego"].cpa.len(), 1);
+}

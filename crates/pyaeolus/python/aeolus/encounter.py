@@ -17,6 +17,7 @@ import gymnasium as gym
 import numpy as np
 
 from ._aeolus import Encounter
+from ._guard import EnvGuard
 
 __all__ = ["EncounterEnv"]
 
@@ -39,6 +40,7 @@ class EncounterEnv(gym.Env):
         self.action_space = gym.spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._next = 0
         self.case: str | None = None
+        self._guard = EnvGuard(type(self).__name__)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Starts the next case (the first after a seed), or `options["case"]`; the sea's
@@ -49,7 +51,8 @@ class EncounterEnv(gym.Env):
         k = int(options["case"]) if options and "case" in options else self._next
         self._next = (k + 1) % len(self.cases)
         sea_seed = int(self.np_random.integers(0, 2**31 - 1))
-        obs = self.encounter.reset(k, sea_seed)
+        with self._guard.call("reset"):
+            obs = self.encounter.reset(k, sea_seed)
         self.case = self.cases[k]
         return obs.copy(), {"case": self.case}
 
@@ -58,10 +61,15 @@ class EncounterEnv(gym.Env):
         if a.shape != (2,):
             raise ValueError(f"action of shape {a.shape}: expected (2,), [thrust, yaw] in [-1, 1]")
         a = np.clip(a, -1.0, 1.0)
-        out = self.encounter.step((float(a[0]), float(a[1])))
+        with self._guard.call("step"):
+            out = self.encounter.step((float(a[0]), float(a[1])))
         outcome = out["outcome"]
         info = dict(out["terms"])
         info.update(outcome=outcome, collision=out["collision"], case=self.case, is_success=outcome == "reached")
         terminated = outcome in ("reached", "collided")
         truncated = outcome == "time_limit"
         return out["observation"].copy(), float(out["reward"]), terminated, truncated, info
+
+    def close(self) -> None:
+        """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
+        self._guard.close()

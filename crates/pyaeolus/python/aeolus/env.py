@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 
 from ._aeolus import OUTCOMES, Scene
+from ._guard import EnvGuard
 from .config import load_config
 from .vector import make_spaces
 
@@ -43,11 +44,13 @@ class WaypointEnv(gym.Env):
         self.observation_space, self.action_space = make_spaces(self.scene)
         self._others = self.scene.num_agents - 1
         self._last = self.scene.observations()
+        self._guard = EnvGuard(type(self).__name__)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        super().reset(seed=seed)
-        scene_seed = int(self.np_random.integers(0, 2**63 - 1))
-        self._last = self.scene.reset(scene_seed)
+        with self._guard.call("reset"):
+            super().reset(seed=seed)
+            scene_seed = int(self.np_random.integers(0, 2**63 - 1))
+            self._last = self.scene.reset(scene_seed)
         return self._last[0].copy(), {}
 
     def step(self, action):
@@ -58,7 +61,8 @@ class WaypointEnv(gym.Env):
         actions[0] = a
         for i in range(1, self.scene.num_agents):
             actions[i] = autopilot_action(self._last[i])
-        out = self.scene.step(actions)
+        with self._guard.call("step"):
+            out = self.scene.step(actions)
         self._last = out["observations"]
         terminated, truncated = bool(out["terminated"][0]), bool(out["truncated"][0])
         obs = out["final_observations"][0] if terminated or truncated else out["observations"][0]
@@ -67,6 +71,10 @@ class WaypointEnv(gym.Env):
         info["collision"] = bool(out["collision"][0])
         info["nearest_target_m"] = float(out["nearest_target_m"][0])
         return obs.copy(), float(out["rewards"][0]), terminated, truncated, info
+
+    def close(self) -> None:
+        """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
+        self._guard.close()
 
 
 class ColavEnv(WaypointEnv):

@@ -9,6 +9,7 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from ._aeolus import OUTCOMES, Scene
+from ._guard import EnvGuard
 from .config import load_config
 from .vector import make_spaces
 
@@ -34,6 +35,7 @@ class AeolusParallelEnv(ParallelEnv):
         self._observation_space, self._action_space = make_spaces(self.scene)
         self._seed = 0
         self.render_mode = None
+        self._guard = EnvGuard(type(self).__name__)
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str):
@@ -46,7 +48,8 @@ class AeolusParallelEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
         if seed is not None:
             self._seed = int(seed)
-        obs = self.scene.reset(self._seed)
+        with self._guard.call("reset"):
+            obs = self.scene.reset(self._seed)
         self.agents = list(self.possible_agents)
         return {a: obs[i].copy() for a, i in self._index.items()}, {a: {} for a in self.agents}
 
@@ -59,7 +62,8 @@ class AeolusParallelEnv(ParallelEnv):
             if a.shape != (2,):
                 raise ValueError(f"action of {agent} of shape {a.shape}: expected (2,)")
             batch[self._index[agent]] = a
-        out = self.scene.step(batch)
+        with self._guard.call("step"):
+            out = self.scene.step(batch)
         live = self.agents
         obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
         for agent in live:
@@ -77,6 +81,10 @@ class AeolusParallelEnv(ParallelEnv):
             infos[agent] = info
         self.agents = [a for a in live if not (terms[a] or truncs[a])]
         return obs, rewards, terms, truncs, infos
+
+    def close(self) -> None:
+        """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
+        self._guard.close()
 
 
 def parallel_env(config: Any = None, **overrides: Any) -> AeolusParallelEnv:

@@ -58,7 +58,7 @@ class SB3VecEnv(_SB3VecEnv):
         return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:
-        pass
+        self.env.close()
 
     def seed(self, seed: int | None = None):
         self._seed = seed

@@ -12,6 +12,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._aeolus import OUTCOMES, Scene
+from ._guard import EnvGuard
 from .config import load_config
 
 __all__ = ["VecEnv", "make_spaces"]
@@ -57,6 +58,7 @@ class VecEnv(VectorEnv):
         self.layout = json.loads(self.scene.layout_json())
         self.config = json.loads(self.scene.config_json())
         self._seed = self.config["seed"]
+        self._guard = EnvGuard(type(self).__name__)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Starts every agent's episode afresh (with `seed`, else the last one given, else
@@ -67,9 +69,11 @@ class VecEnv(VectorEnv):
             # Checked before it is kept: a seed out of range must not poison later resets.
             if not 0 <= int(seed) < 2**64:
                 raise ValueError(f"seed {seed}: allowed 0 to 2**64 - 1")
-            self._seed = int(seed)
-        self.action_space.seed(seed)
-        obs = self.scene.reset(self._seed)
+        with self._guard.call("reset"):
+            if seed is not None:
+                self._seed = int(seed)
+            self.action_space.seed(seed)
+            obs = self.scene.reset(self._seed)
         return obs, {}
 
     def step(self, actions):
@@ -77,7 +81,8 @@ class VecEnv(VectorEnv):
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != (self.num_envs, 2):
             raise ValueError(f"actions of shape {a.shape}: expected ({self.num_envs}, 2), one [thrust, yaw] per agent")
-        out = self.scene.step(np.ascontiguousarray(a))
+        with self._guard.call("step"):
+            out = self.scene.step(np.ascontiguousarray(a))
         done = out["terminated"] | out["truncated"]
         info: dict[str, Any] = dict(out["terms"])
         info["outcome"] = _OUTCOME_NAMES[out["outcome"]]
@@ -87,6 +92,10 @@ class VecEnv(VectorEnv):
             info["final_obs"] = out["final_observations"]
             info["_final_obs"] = done
         return out["observations"], out["rewards"], out["terminated"], out["truncated"], info
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
+        self._guard.close()
 
     def stats(self) -> list[dict[str, Any]]:
         """Per-agent totals since the last reset."""
