@@ -53,6 +53,19 @@ fn signal(child: &Child, name: &str) {
     assert!(status.success());
 }
 
+/// Sends `name` to `child` once its recording has a chunk on disk; checks that it exits
+/// with status 130 and says it was interrupted; returns its JSON.
+fn interrupt_once_recording(child: Child, path: &Path, name: &str) -> serde_json::Value {
+    wait_for_chunks(path, 1);
+    signal(&child, name);
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(v["interrupted"], true);
+    v
+}
+
 #[test]
 fn kill_9_leaves_a_recording_a_seeking_reader_opens() {
     let path = temp("kill9");
@@ -94,17 +107,7 @@ fn sigterm_finishes_the_recording_and_prints_the_summary() {
         out,
         "--force",
     ]);
-    wait_for_chunks(&path, 1);
-    signal(&child, "TERM");
-    let output = child.wait_with_output().unwrap();
-    assert_eq!(
-        output.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
-    assert_eq!(v["interrupted"], true);
+    let v = interrupt_once_recording(child, &path, "TERM");
     assert!(v["sim_time_s"].as_f64().unwrap() < 3600.0);
     let frames = v["recording"]["frames"].as_u64().unwrap();
     // Finished: every frame is in the file, a /tf message each.
@@ -133,17 +136,7 @@ fn ctrl_c_stops_the_training_scene_with_its_statistics() {
         "--force",
         "--no-ocean-patch",
     ]);
-    wait_for_chunks(&path, 1);
-    signal(&child, "INT");
-    let output = child.wait_with_output().unwrap();
-    assert_eq!(
-        output.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
-    assert_eq!(v["interrupted"], true);
+    let v = interrupt_once_recording(child, &path, "INT");
     let decisions = v["decision_steps"].as_u64().unwrap();
     assert!(decisions > 0 && decisions < 1_000_000);
     assert_eq!(v["recording"]["frames"].as_u64(), Some(decisions));
@@ -221,4 +214,45 @@ fn dev_null_is_a_valid_output_and_dev_full_says_why_it_fails() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2));
     assert!(stderr.contains("No space left on device"), "{stderr}");
+}
+
+#[test]
+fn ctrl_c_stops_an_evaluation_with_the_runs_done() {
+    let dir = std::env::temp_dir().join(format!("aeolus-eval-int-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let out = dir.to_str().unwrap();
+    let child = spawn(&[
+        "eval",
+        "imazu",
+        "--repeat",
+        "20",
+        "--pixels",
+        "0",
+        "--quiet",
+        "--threads",
+        "1",
+        "--out",
+        out,
+    ]);
+    let start = Instant::now();
+    while !dir.exists() {
+        assert!(start.elapsed() < Duration::from_secs(60));
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_secs(2));
+    signal(&child, "INT");
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["interrupted"], true);
+    let runs = report["cases"].as_array().unwrap().len();
+    assert!(runs < 22 * 20, "{runs} runs: it was not interrupted");
+    assert!(
+        std::fs::read_to_string(dir.join("report.md"))
+            .unwrap()
+            .contains("Interrupted")
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -124,3 +124,15 @@ fn a_recording_never_overwrites_its_scenario_or_a_file_that_is_not_a_recording()
     assert!(run(n, false).status.success());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_endless_file_as_the_scenario_fails_at_once() {
+    // /dev/zero would be read until memory runs out; the size limit stops it at 16 MiB.
+    let out = aeolus(&["run", "/dev/zero", "--no-record", "--quiet"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("/dev/zero") && err.contains("longer than"),
+        "{err}"
+    );
+}

@@ -181,23 +181,7 @@ pub fn run_scene(
         }
         let wall_s = start.elapsed().as_secs_f64();
         bar.finish_and_clear();
-        let recording = match (recorder, &args.out) {
-            (Some(r), Some(path)) => {
-                let frames = if error.is_none() {
-                    let frames = r.frames();
-                    r.finish()?;
-                    frames
-                } else {
-                    r.saved_frames()
-                };
-                Some(RecordingSummary {
-                    path: path.display().to_string(),
-                    frames,
-                    error,
-                })
-            }
-            _ => None,
-        };
+        let recording = recorder.map(|r| r.close(error)).transpose()?;
         Ok(SceneRun {
             scene,
             wall_s,

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::error::SimError;
 use crate::recording::Recorder;
+pub use crate::recording::RecordingSummary;
 use crate::world::{CollisionFlags, Pilots, ScenarioSpec, World, WorldModel};
 
 /// What one vessel did during a run.
@@ -83,17 +84,6 @@ pub struct RunSummary {
     pub pairs: String,
     /// Per vessel, by name.
     pub vessels: BTreeMap<String, VesselSummary>,
-}
-
-/// The recording of a run.
-#[derive(Clone, Debug, Serialize)]
-pub struct RecordingSummary {
-    /// The MCAP file.
-    pub path: String,
-    /// Frames in the file.
-    pub frames: u64,
-    /// Why the recording failed (the run then stopped at that step), if it did.
-    pub error: Option<String>,
 }
 
 /// Options of [`run_scenario`] beyond the scenario itself.
@@ -179,25 +169,7 @@ pub fn run_scenario_with(
     }
     let wall = start.elapsed().as_secs_f64();
     let vessels = tally.finish(&world, &pilots, done);
-    let recording = match (recorder, options.record) {
-        (Some(r), Some(path)) => {
-            // After a failed write the file keeps its last checkpoint: finishing would fail
-            // the same way.
-            let frames = if record_error.is_none() {
-                let frames = r.frames();
-                r.finish()?;
-                frames
-            } else {
-                r.saved_frames()
-            };
-            Some(RecordingSummary {
-                path: path.display().to_string(),
-                frames,
-                error: record_error,
-            })
-        }
-        _ => None,
-    };
+    let recording = recorder.map(|r| r.close(record_error)).transpose()?;
     let summary = RunSummary {
         seed: spec.seed,
         interrupted,

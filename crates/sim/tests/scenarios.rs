@@ -311,10 +311,16 @@ fn a_large_fleet_summarises_each_vessels_nearest_pairs_only() {
     for (name, v) in &summary.vessels {
         assert_eq!(v.cpa.len(), aeolus_sim::run::NEAREST_PAIRS, "{name}");
         let gaps: Vec<f64> = v.min_separation_m.values().copied().collect();
-        assert!(gaps.iter().all(|g| (55.0..130.0).contains(g)), "{name}: {gaps:?}");
+        assert!(
+            gaps.iter().all(|g| (55.0..130.0).contains(g)),
+            "{name}: {gaps:?}"
+        );
     }
     let v9 = &summary.vessels["v9"]; // inside the grid: four neighbours at 60 m
-    let near = v9.min_separation_m.values().filter(|g| (**g - 60.0).abs() < 1.0);
+    let near = v9
+        .min_separation_m
+        .values()
+        .filter(|g| (**g - 60.0).abs() < 1.0);
     assert_eq!(near.count(), 4, "{:?}", v9.min_separation_m);
     // A run of two vessels names every pair.
     let spec = parse_scenario(DEFAULT_SCENARIO, "default").unwrap();

@@ -45,6 +45,17 @@ impl RecordingError {
     }
 }
 
+/// What a finished (or failed) recording holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordingSummary {
+    /// The MCAP file.
+    pub path: String,
+    /// Frames in the file.
+    pub frames: u64,
+    /// Why the recording failed (the run then stopped at that step), if it did.
+    pub error: Option<String>,
+}
+
 /// Per-vessel state, one JSON message per recorded step on `/vessels/<name>/state`.
 #[derive(Clone, Debug, Serialize)]
 pub struct VesselRecord {
@@ -401,6 +412,24 @@ impl Recorder {
     /// Completes the file with its summary and closes it.
     pub fn finish(self) -> Result<(), RecordingError> {
         self.mcap.finish()
+    }
+
+    /// Finishes the file — unless a write failed (`error`): the file then keeps its last
+    /// checkpoint, and finishing would fail the same way — and says what it holds.
+    pub fn close(self, error: Option<String>) -> Result<RecordingSummary, RecordingError> {
+        let path = self.mcap.path().to_owned();
+        let frames = if error.is_none() {
+            let frames = self.frames;
+            self.finish()?;
+            frames
+        } else {
+            self.saved_frames
+        };
+        Ok(RecordingSummary {
+            path,
+            frames,
+            error,
+        })
     }
 }
 
