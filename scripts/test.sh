@@ -81,7 +81,10 @@ fi
 step "python: build the wheel (maturin) and install it"
 rm -rf target/wheels
 "$venv/bin/maturin" build --release -m crates/pyaeolus/Cargo.toml -i "$venv/bin/python" -o target/wheels
-"$venv/bin/python" -m pip install -q --force-reinstall target/wheels/aeolus-*.whl
+# The distribution was called `aeolus` before it became `aeolus-usv`: an old venv's copy
+# would shadow the new one's files.
+"$venv/bin/python" -m pip uninstall -q -y aeolus >/dev/null 2>&1 || true
+"$venv/bin/python" -m pip install -q --force-reinstall target/wheels/aeolus_usv-*.whl
 
 step "python: the type stubs match the extension module (mypy.stubtest)"
 # From outside the source tree, so that the installed package is what is checked.

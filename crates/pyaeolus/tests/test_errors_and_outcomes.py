@@ -66,12 +66,13 @@ def test_a_nan_option_names_its_key_and_a_bad_seed_does_not_poison_later_resets(
     assert bad.value.key == "dt"
     with pytest.raises(aeolus.ConfigError, match="rewards.reward_scale"):
         aeolus.VecEnv(**small_config, rewards={"reward_scale": float("inf")})
-    env = aeolus.VecEnv(**small_config)
-    first = env.reset(seed=3)[0]
+    env, twin = aeolus.VecEnv(**small_config), aeolus.VecEnv(**small_config)
+    env.reset(seed=3)
+    twin.reset(seed=3)
     with pytest.raises(ValueError, match="seed"):
         env.reset(seed=2**64)
-    # The last good seed still holds.
-    np.testing.assert_array_equal(env.reset()[0], first)
+    # The stream of the last good seed goes on as if the bad one had not been given.
+    np.testing.assert_array_equal(env.reset()[0], twin.reset()[0])
 
 
 def _envs(small_config):

@@ -6,13 +6,18 @@ from __future__ import annotations
 
 import json
 import os
-import tomllib
 import math
+import sys
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10: the same parser, as a package
+    import tomli as tomllib
 from typing import Any, Mapping
 
 from ._aeolus import ConfigError
 
-__all__ = ["load_config"]
+__all__ = ["load_config", "configured_seed"]
 
 
 def _check_finite(table: Mapping[str, Any], prefix: str = "") -> None:
@@ -56,3 +61,9 @@ def load_config(config: str | os.PathLike[str] | Mapping[str, Any] | None = None
     table = _merge(table, overrides)
     _check_finite(table)
     return json.dumps(table, allow_nan=False), base
+
+
+def configured_seed(text: str) -> int | None:
+    """The `seed` the configuration (JSON text from `load_config`) gives, if it gives one."""
+    seed = json.loads(text).get("seed")
+    return None if seed is None else int(seed)

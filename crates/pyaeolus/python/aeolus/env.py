@@ -68,6 +68,7 @@ class WaypointEnv(gym.Env):
         obs = out["final_observations"][0] if terminated or truncated else out["observations"][0]
         info = {name: float(v[0]) for name, v in out["terms"].items()}
         info["outcome"] = OUTCOMES[int(out["outcome"][0])]
+        info["is_success"] = info["outcome"] == "reached"
         info["collision"] = bool(out["collision"][0])
         info["nearest_target_m"] = float(out["nearest_target_m"][0])
         return obs.copy(), float(out["rewards"][0]), terminated, truncated, info
@@ -75,6 +76,17 @@ class WaypointEnv(gym.Env):
     def close(self) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled as its configuration and random stream: the copy is a new scene that
+        # needs a reset (the native scene itself does not pickle).
+        return {k: v for k, v in self.__dict__.items() if k not in ("scene", "_last", "_guard")}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.scene = Scene(self._text, self._base)
+        self._last = self.scene.observations()
+        self._guard = EnvGuard(type(self).__name__)
 
 
 class ColavEnv(WaypointEnv):

@@ -10,7 +10,8 @@ from pettingzoo import ParallelEnv
 
 from ._aeolus import OUTCOMES, Scene
 from ._guard import EnvGuard
-from .config import load_config
+from ._seeding import SeedStream
+from .config import configured_seed, load_config
 from .vector import make_spaces
 
 __all__ = ["AeolusParallelEnv", "parallel_env"]
@@ -28,12 +29,15 @@ class AeolusParallelEnv(ParallelEnv):
 
     def __init__(self, config: Any = None, **overrides: Any) -> None:
         text, base = load_config(config, **overrides)
+        self._build(text, base, SeedStream(configured_seed(text)))
+
+    def _build(self, text: str, base: str, seeds: SeedStream) -> None:
+        self._text, self._base, self._seeds = text, base, seeds
         self.scene = Scene(text, base)
         self.possible_agents = [f"agent_{i}" for i in range(self.scene.num_agents)]
         self.agents = list(self.possible_agents)
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self._observation_space, self._action_space = make_spaces(self.scene)
-        self._seed = 0
         self.render_mode = None
         self._guard = EnvGuard(type(self).__name__)
 
@@ -46,10 +50,10 @@ class AeolusParallelEnv(ParallelEnv):
         return self._action_space
 
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
-        if seed is not None:
-            self._seed = int(seed)
+        # Gymnasium's seeding (see `aeolus.VecEnv.reset`): a seed seeds once, later resets
+        # continue its stream, so every episode is a new map of spawns and waypoints.
         with self._guard.call("reset"):
-            obs = self.scene.reset(self._seed)
+            obs = self.scene.reset(self._seeds.next(seed))
         self.agents = list(self.possible_agents)
         return {a: obs[i].copy() for a, i in self._index.items()}, {a: {} for a in self.agents}
 
@@ -76,6 +80,7 @@ class AeolusParallelEnv(ParallelEnv):
             truncs[agent] = bool(out["truncated"][i])
             info = {name: float(v[i]) for name, v in out["terms"].items()}
             info["outcome"] = OUTCOMES[int(out["outcome"][i])]
+            info["is_success"] = info["outcome"] == "reached"
             info["collision"] = bool(out["collision"][i])
             info["nearest_target_m"] = float(out["nearest_target_m"][i])
             infos[agent] = info
@@ -85,6 +90,17 @@ class AeolusParallelEnv(ParallelEnv):
     def close(self) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()
+
+    def __reduce__(self):
+        # Pickled as its configuration and seed stream (SuperSuit copies envs this way):
+        # the copy is a new scene that needs a reset.
+        return (_restore_parallel_env, (self._text, self._base, self._seeds))
+
+
+def _restore_parallel_env(text: str, base: str, seeds: SeedStream) -> AeolusParallelEnv:
+    env = AeolusParallelEnv.__new__(AeolusParallelEnv)
+    env._build(text, base, seeds)
+    return env
 
 
 def parallel_env(config: Any = None, **overrides: Any) -> AeolusParallelEnv:

@@ -48,10 +48,12 @@ class SB3VecEnv(_SB3VecEnv):
         infos = []
         for i in range(self.num_envs):
             d: dict[str, Any] = {
-                k: float(v[i]) for k, v in info.items() if not k.startswith("_") and k not in ("final_obs", "outcome")
+                k: float(v[i]) for k, v in info.items() if not k.startswith("_") and k not in ("final_obs", "outcome", "is_success")
             }
             d["outcome"] = str(info["outcome"][i])
             if dones[i]:
+                # SB3's convention, read by its callbacks at the end of an episode.
+                d["is_success"] = bool(info["is_success"][i])
                 d["terminal_observation"] = info["final_obs"][i]
                 d["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
             infos.append(d)

@@ -13,7 +13,8 @@ from gymnasium.vector.utils import batch_space
 
 from ._aeolus import OUTCOMES, Scene
 from ._guard import EnvGuard
-from .config import load_config
+from ._seeding import SeedStream
+from .config import configured_seed, load_config
 
 __all__ = ["VecEnv", "make_spaces"]
 
@@ -50,6 +51,10 @@ class VecEnv(VectorEnv):
 
     def __init__(self, config: Any = None, **overrides: Any) -> None:
         text, base = load_config(config, **overrides)
+        self._build(text, base, SeedStream(configured_seed(text)))
+
+    def _build(self, text: str, base: str, seeds: SeedStream) -> None:
+        self._text, self._base = text, base
         self.scene = Scene(text, base)
         self.num_envs = self.scene.num_agents
         self.single_observation_space, self.single_action_space = make_spaces(self.scene)
@@ -57,24 +62,33 @@ class VecEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.layout = json.loads(self.scene.layout_json())
         self.config = json.loads(self.scene.config_json())
-        self._seed = self.config["seed"]
+        self._seeds = seeds
         self._guard = EnvGuard(type(self).__name__)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        """Starts every agent's episode afresh (with `seed`, else the last one given, else
-        the configuration's) and returns the first observations. The compiled scene is
-        reused: the islands stay those of the configuration's seed; `seed` draws the sea,
-        the spawns and the waypoints."""
-        if seed is not None:
-            # Checked before it is kept: a seed out of range must not poison later resets.
-            if not 0 <= int(seed) < 2**64:
-                raise ValueError(f"seed {seed}: allowed 0 to 2**64 - 1")
+        """Starts every agent's episode afresh and returns the first observations.
+
+        Seeding follows Gymnasium: `seed` seeds once, and later resets without one continue
+        its stream. The first reset without any seed uses the configuration's `seed` if it
+        gives one (the scene the constructor built), else the operating system's entropy.
+        The seed used is `seed_used`. The compiled scene is reused: the islands stay those
+        of the configuration's seed; the reset's seed draws the sea, the spawns and the
+        waypoints."""
         with self._guard.call("reset"):
-            if seed is not None:
-                self._seed = int(seed)
+            scene_seed = self._seeds.next(seed)
             self.action_space.seed(seed)
-            obs = self.scene.reset(self._seed)
+            obs = self.scene.reset(scene_seed)
         return obs, {}
+
+    @property
+    def seed_used(self) -> int | None:
+        """The seed of the last reset (`reset(seed=env.seed_used)` repeats it)."""
+        return self._seeds.last
+
+    def __reduce__(self):
+        # Pickled as its configuration and seed stream (SuperSuit, multiprocessing): the
+        # copy is a new scene that needs a reset.
+        return (_restore_vec_env, (self._text, self._base, self._seeds))
 
     def step(self, actions):
         """One decision of every agent; `actions` of shape (num_envs, 2) in [−1, 1]."""
@@ -86,6 +100,7 @@ class VecEnv(VectorEnv):
         done = out["terminated"] | out["truncated"]
         info: dict[str, Any] = dict(out["terms"])
         info["outcome"] = _OUTCOME_NAMES[out["outcome"]]
+        info["is_success"] = info["outcome"] == "reached"
         info["collision"] = out["collision"]
         info["nearest_target_m"] = out["nearest_target_m"]
         if done.any():
@@ -100,3 +115,9 @@ class VecEnv(VectorEnv):
     def stats(self) -> list[dict[str, Any]]:
         """Per-agent totals since the last reset."""
         return json.loads(self.scene.stats_json())
+
+
+def _restore_vec_env(text: str, base: str, seeds: SeedStream) -> VecEnv:
+    env = VecEnv.__new__(VecEnv)
+    env._build(text, base, seeds)
+    return env

@@ -1,4 +1,4 @@
-"""PPO training on the Aeolus scene (the extra `aeolus[train]`: PyTorch, TensorBoard,
+"""PPO training on the Aeolus scene (the extra `aeolus-usv[train]`: PyTorch, TensorBoard,
 safetensors). `python -m aeolus.train --help` lists every option with the paper's default.
 """
 
