@@ -12,6 +12,8 @@
 // pyo3's macros expand to code that these lints flag.
 #![allow(clippy::useless_conversion, unsafe_op_in_unsafe_fn)]
 
+mod pool;
+
 use std::path::{Path, PathBuf};
 
 use aeolus_sim::task::{Outcome, RewardTerms};
@@ -101,9 +103,8 @@ impl Scene {
     fn new(py: Python<'_>, config_json: &str, base: &str) -> PyResult<Self> {
         let spec = parse_config(py, config_json)?;
         let base = PathBuf::from(base);
-        let (scene, batch) = py
-            .detach(|| build(&spec, &base))
-            .map_err(|e| sim_error(py, e))?;
+        let (scene, batch) =
+            pool::run(py, || build(&spec, &base))?.map_err(|e| sim_error(py, e))?;
         Ok(Self { scene, batch })
     }
 
@@ -159,12 +160,12 @@ impl Scene {
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let seed = seed.unwrap_or(self.scene.spec().seed);
         let (scene, batch) = (&mut self.scene, &mut self.batch);
-        py.detach(|| {
+        pool::run(py, || {
             scene.reset(seed)?;
             *batch = scene.new_batch();
             scene.observe_all(batch);
             Ok::<(), SimError>(())
-        })
+        })?
         .map_err(|e| sim_error(py, e))?;
         self.observations(py)
     }
@@ -201,8 +202,7 @@ impl Scene {
         }
         let parsed: Vec<[f64; 2]> = a.outer_iter().map(|row| [row[0], row[1]]).collect();
         let (scene, batch) = (&mut self.scene, &mut self.batch);
-        py.detach(|| scene.step(&parsed, batch))
-            .map_err(|e| sim_error(py, e))?;
+        pool::run(py, || scene.step(&parsed, batch))?.map_err(|e| sim_error(py, e))?;
         let len = self.scene.model.layout.len;
         let b = &self.batch;
         let out = PyDict::new(py);
@@ -286,7 +286,7 @@ impl PyEncounter {
             let base = aeolus_sim::eval::suite::SuiteSpec::base_dir(suite);
             aeolus_sim::eval::encounter::EncounterEnv::new(spec, config, base)
         };
-        let env = py.detach(build).map_err(|e| sim_error(py, e))?;
+        let env = pool::run(py, build)?.map_err(|e| sim_error(py, e))?;
         let obs = vec![0.0; env.layout.len];
         Ok(Self {
             env,
@@ -355,8 +355,7 @@ impl PyEncounter {
         seed: u64,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let env = &mut self.env;
-        py.detach(|| env.reset(case, seed))
-            .map_err(|e| sim_error(py, e))?;
+        pool::run(py, || env.reset(case, seed))?.map_err(|e| sim_error(py, e))?;
         self.env.observe(&mut self.obs);
         Ok(PyArray1::from_slice(py, &self.obs))
     }
@@ -366,9 +365,8 @@ impl PyEncounter {
     /// `terms` (each reward term summed over the decision).
     fn step<'py>(&mut self, py: Python<'py>, action: (f64, f64)) -> PyResult<Bound<'py, PyDict>> {
         let env = &mut self.env;
-        let step = py
-            .detach(|| env.step([action.0, action.1]))
-            .map_err(|e| sim_error(py, e))?;
+        let step =
+            pool::run(py, || env.step([action.0, action.1]))?.map_err(|e| sim_error(py, e))?;
         self.env.observe(&mut self.obs);
         let out = PyDict::new(py);
         out.set_item("observation", PyArray1::from_slice(py, &self.obs))?;
@@ -451,17 +449,18 @@ fn evaluate_json(
         let report = evaluate(&spec, own, &options, base, |_, _| {})?;
         Ok(serde_json::to_string(&report).expect("a report serialises"))
     };
-    py.detach(run).map_err(|e| sim_error(py, e))
+    pool::run(py, run)?.map_err(|e| sim_error(py, e))
 }
 
-/// Sets the number of worker threads of the global rayon pool (call once, before building
-/// scenes; results are the same for any count).
+/// Sets the number of worker threads (0: one per core; results are the same for any
+/// count). Each process, a forked one included, has its own pool.
 #[pyfunction]
 fn set_threads(threads: usize) -> PyResult<()> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build_global()
-        .map_err(value_error)
+    if threads > 1024 {
+        return Err(value_error(format!("threads {threads}: allowed 0 to 1024")));
+    }
+    pool::set_threads(threads);
+    Ok(())
 }
 
 /// The extension module `aeolus._aeolus`.

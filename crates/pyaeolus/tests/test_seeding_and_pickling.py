@@ -71,3 +71,24 @@ def test_is_success_is_the_reached_outcome(small_config):
     single.reset(seed=0)
     *_, info = single.step(np.zeros(2))
     assert info["is_success"] is (info["outcome"] == "reached")
+
+
+def test_gymnasiums_async_vector_env_forks_workers_that_step():
+    # The parent builds one environment (for the spaces), then forks its workers: each must
+    # build its own thread pool instead of waiting on the parent's, whose threads are gone.
+    # Run in a subprocess so that a hang fails the test instead of stopping the suite.
+    import subprocess
+    import sys
+
+    script = (
+        "import gymnasium as gym, numpy as np, aeolus\n"
+        "envs = gym.make_vec('aeolus/Waypoint-v0', num_envs=2, vectorization_mode='async')\n"
+        "obs, _ = envs.reset(seed=0)\n"
+        "for _ in range(5):\n"
+        "    obs, *_ = envs.step(np.zeros((2, 2), dtype=np.float32))\n"
+        "envs.close()\n"
+        "print(obs.shape)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().startswith("(2,"), out.stdout

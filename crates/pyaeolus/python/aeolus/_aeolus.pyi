@@ -101,4 +101,4 @@ def evaluate_json(suite: str, own: str = "autopilot", repeat: int = 1, seed: int
     """A COLREG encounter suite run under `own`; the report as JSON."""
 
 def set_threads(threads: int) -> None:
-    """Worker threads of the global pool (once, before building scenes)."""
+    """Worker threads (0: one per core); each process, a forked one included, has its own pool."""
