@@ -76,7 +76,7 @@ fi
 # PyTorch from the registry is the CUDA build (about 3 GB); it runs on the CPU.
 "$venv/bin/python" -m pip install -q "maturin>=1.16,<1.17" "pytest>=7" "gymnasium>=1.0,<2" \
     "pettingzoo>=1.24" "numpy>=1.24" "torch>=2.0" "safetensors>=0.4" "tensorboard>=2.10" \
-    "tqdm>=4" "stable-baselines3>=2.0" "mypy>=1.10" "mcap>=1.1"
+    "tqdm>=4" "stable-baselines3>=2.0" "mypy>=1.10" "mcap>=1.1" "supersuit>=3.9"
 
 step "python: build the wheel (maturin) and install it"
 rm -rf target/wheels

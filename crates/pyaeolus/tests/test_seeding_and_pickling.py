@@ -92,3 +92,19 @@ def test_gymnasiums_async_vector_env_forks_workers_that_step():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().startswith("(2,"), out.stdout
+
+
+def test_supersuits_concat_vec_envs_copies_the_pettingzoo_env(small_config):
+    # The standard PettingZoo → SB3 recipe: SuperSuit copies the environment by pickling it.
+    import supersuit as ss
+
+    venv = ss.pettingzoo_env_to_vec_env_v1(parallel_env(**small_config))
+    venv = ss.concat_vec_envs_v1(venv, 2, num_cpus=1, base_class="stable_baselines3")
+    agents = len(parallel_env(**small_config).possible_agents)
+    obs = venv.reset()
+    assert obs.shape[0] == 2 * agents
+    for _ in range(3):
+        obs, rewards, dones, infos = venv.step(np.zeros((venv.num_envs, 2), dtype=np.float32))
+    assert np.isfinite(obs).all() and rewards.shape == (2 * agents,)
+    assert all("is_success" in info for info in infos)
+    venv.close()
