@@ -1,5 +1,8 @@
 """Training: Stable-Baselines3 runs on the adapter, and our PPO learns an easy task."""
 
+import os
+import stat
+
 import numpy as np
 import pytest
 
@@ -72,7 +75,7 @@ def test_ppo_learns_to_reach_waypoints_better_than_a_random_policy():
 
 
 def test_the_training_command_logs_checkpoints_exports_and_resumes(tmp_path):
-    from aeolus.train.trainer import main
+    from aeolus.train.cli import main
 
     config = tmp_path / "scene.toml"
     config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n')
@@ -87,7 +90,30 @@ def test_the_training_command_logs_checkpoints_exports_and_resumes(tmp_path):
     # Resuming continues from the checkpoint's step count to the new total.
     assert main(args + ["--total-steps", "512", "--resume"]) == 0
     assert torch.load(out / "checkpoint.pt", weights_only=False)["steps"] == 512
+    # A total that is not a whole number of buffers is met, not overshot (102k for 100k).
+    assert main(args + ["--total-steps", "600", "--resume"]) == 0
+    assert torch.load(out / "checkpoint.pt", weights_only=False)["steps"] == 600
+    # The policy file has the permissions of any file the user makes, not safetensors' 0600.
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((out / "policy.safetensors").stat().st_mode) == 0o666 & ~umask
     # The exported policy runs in Rust.
     obs = aeolus.VecEnv(config).reset(seed=0)[0]
     actions = aeolus.Policy(str(out / "policy.safetensors")).act(obs)
     assert actions.shape == (2, 2) and np.all(np.abs(actions) <= 1.0)
+
+
+def test_the_help_shows_every_default_and_needs_no_torch():
+    # A Python where `import torch` fails, as without the [train] extra.
+    import subprocess
+    import sys
+
+    hide = "import sys; sys.modules['torch'] = None; from aeolus.train.cli import main; "
+    out = subprocess.run([sys.executable, "-c", hide + "main(['--help'])"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    for default in ("200000000", "0.0003", "0.995", "(default: [1024", "65536", "5.0"):
+        assert default in out.stdout, f"{default} missing from --help"
+    run = subprocess.run([sys.executable, "-c", hide + "sys.exit(main(['--total-steps', '10']))"],
+                         capture_output=True, text=True)
+    assert run.returncode == 2
+    assert "aeolus-usv[train]" in run.stderr and "Traceback" not in run.stderr, run.stderr

@@ -3,9 +3,7 @@ objective for some epochs of minibatches, log, checkpoint, export."""
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import os
 import sys
 import time
@@ -19,49 +17,26 @@ from ..vector import VecEnv
 from .export import export_policy
 from .losses import gae, ppo_losses
 from .model import ActorCritic, RunningMeanStd
+from .ppo_config import PPOConfig
 
-__all__ = ["PPOConfig", "train", "main"]
-
-
-@dataclass
-class PPOConfig:
-    """PPO hyperparameters; the defaults are the paper's (Table 1)."""
-
-    total_steps: int = 200_000_000
-    """Agent decisions to train for (K)."""
-    learning_rate: float = 3e-4
-    gamma: float = 0.995
-    clip: float = 0.1
-    """ε of the clipped objective."""
-    gae_lambda: float = 0.99
-    entropy_coef: float = 0.01
-    """β, the policy randomisation strength."""
-    hidden: list[int] = field(default_factory=lambda: [1024, 1024, 1024])
-    """Hidden layer sizes (SiLU units)."""
-    batch_size: int = 4096
-    """Minibatch size of each gradient step."""
-    buffer_size: int = 65536
-    """Agent decisions collected before each update."""
-    time_horizon: int = 1024
-    """Steps after which a trajectory is cut and bootstrapped with its value."""
-    epochs: int = 3
-    value_clip: float | None = None
-    """Clip of the value update (None: no clip)."""
-    value_coef: float = 0.5
-    max_grad_norm: float = 0.5
-    normalize_observations: bool = True
-    seed: int = 0
-    checkpoint_every: int = 10
-    """Updates between checkpoints (and policy exports)."""
-    threads: int | None = None
-    """Torch threads (None: torch's default)."""
+__all__ = ["PPOConfig", "train"]
 
 
-def _progress(total: int):
+def _progress(total: int, done: int):
+    """A bar of decisions, moved at every collected step (its rate is decisions/s, its
+    ETA the rest); a resumed run starts it at `done` without counting those in the rate."""
     try:
         from tqdm import tqdm
 
-        return tqdm(total=total, unit="step", unit_scale=True, dynamic_ncols=True, file=sys.stderr)
+        return tqdm(
+            total=total,
+            initial=done,
+            unit="decision",
+            unit_scale=True,
+            dynamic_ncols=True,
+            file=sys.stderr,
+            smoothing=0.05,
+        )
     except ImportError:  # pragma: no cover - tqdm comes with the train extra
         return None
 
@@ -119,9 +94,9 @@ def _features(obs: np.ndarray, rms: RunningMeanStd, config: PPOConfig, update: b
     return rms.normalise(obs)
 
 
-def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int):
-    """Runs the current policy for `steps` decisions from `obs`; returns the buffer and
-    the observations after it."""
+def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None):
+    """Runs the current policy for `steps` decisions from `obs` (moving `bar`); returns
+    the buffer and the observations after it."""
     buf = _Rollout.empty(steps, env.num_envs, obs.shape[1])
     for t in range(steps):
         x = _features(obs, rms, config, update=True)
@@ -147,6 +122,8 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int):
             buf.term_sums[name] = buf.term_sums.get(name, 0.0) + float(info[name].mean())
         episodes.add(reward, done, info["outcome"], buf)
         obs = next_obs
+        if bar is not None:
+            bar.update(env.num_envs)
     return buf, obs
 
 
@@ -251,17 +228,20 @@ def _open_run(out: str | None, resume: bool, model, optimiser, rms):
     try:
         from torch.utils.tensorboard import SummaryWriter
 
-        writer = SummaryWriter(os.path.join(out, "tb"))
     except ImportError:  # pragma: no cover - tensorboard comes with the train extra
-        writer = None
+        SummaryWriter = None
     ckpt = os.path.join(out, "checkpoint.pt")
+    steps, updates = 0, 0
     if resume and os.path.exists(ckpt):
         state = torch.load(ckpt, weights_only=False)
         model.load_state_dict(state["model"])
         optimiser.load_state_dict(state["optimiser"])
         rms.load_state_dict(state["rms"])
-        return writer, state["steps"], state["update"]
-    return writer, 0, 0
+        steps, updates = state["steps"], state["update"]
+    # On resume, points logged after the checkpoint (a run killed between two) are purged,
+    # so that the curves have no duplicates.
+    writer = None if SummaryWriter is None else SummaryWriter(os.path.join(out, "tb"), purge_step=steps or None)
+    return writer, steps, updates
 
 
 def _save(out: str, model, optimiser, rms, steps_done: int, update: int, config: PPOConfig) -> None:
@@ -277,7 +257,13 @@ def _save(out: str, model, optimiser, rms, steps_done: int, update: int, config:
         },
         os.path.join(out, "checkpoint.pt"),
     )
-    export_policy(model, rms, os.path.join(out, "policy.safetensors"))
+    policy = os.path.join(out, "policy.safetensors")
+    export_policy(model, rms, policy)
+    # safetensors writes through a private temporary file (mode 0600): give the policy the
+    # permissions of any file the user creates.
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(policy, 0o666 & ~umask)
 
 
 def train(
@@ -303,83 +289,41 @@ def train(
     obs, _ = env.reset(seed=config.seed + update)
     episodes = _Episodes(n, env.scene.max_steps, env.scene.decision_period)
     history: list[dict[str, Any]] = []
-    bar = _progress(config.total_steps)
-    if bar is not None:
-        bar.update(steps_done)
-    t0 = time.perf_counter()
-    while steps_done < config.total_steps:
-        buf, obs = _collect(env, model, rms, config, obs, episodes, rollout)
-        val, adv, ret = _advantages(buf, model, rms, config, obs)
-        stats = _optimise(model, optimiser, buf, val, adv, ret, config)
-        total = rollout * n
-        steps_done += total
-        update += 1
-        record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
-        t0 = time.perf_counter()
-        history.append(record)
-        if writer is not None:
-            _write_tensorboard(writer, record)
-        if log is not None:
-            log(record)
-        if bar is not None:
-            bar.update(total)
-            bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
-        if out and (update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
+    bar = _progress(config.total_steps, steps_done)
+    t0 = last_save = time.perf_counter()
+    interrupted = False
+    try:
+        while steps_done < config.total_steps:
+            # The last buffer is cut to what is left (in whole steps of every agent).
+            steps = min(rollout, -(-(config.total_steps - steps_done) // n))
+            buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar)
+            val, adv, ret = _advantages(buf, model, rms, config, obs)
+            stats = _optimise(model, optimiser, buf, val, adv, ret, config)
+            total = steps * n
+            steps_done += total
+            update += 1
+            record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
+            t0 = time.perf_counter()
+            history.append(record)
+            if writer is not None:
+                _write_tensorboard(writer, record)
+            if log is not None:
+                log(record)
+            if bar is not None:
+                bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
+            due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
+            if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
+                _save(out, model, optimiser, rms, steps_done, update, config)
+                last_save = time.perf_counter()
+    except KeyboardInterrupt:
+        # Ctrl-C: the updates done so far are kept (the buffer being collected is not).
+        interrupted = True
+        if out:
             _save(out, model, optimiser, rms, steps_done, update, config)
-    if bar is not None:
-        bar.close()
-    if writer is not None:
-        writer.close()
-    return {"model": model, "rms": rms, "history": history}
-
-
-def main(argv: list[str] | None = None) -> int:
-    defaults = PPOConfig()
-    p = argparse.ArgumentParser(
-        prog="python -m aeolus.train",
-        description="PPO on the Aeolus training scene. Defaults are the paper's (Table 1); "
-        "on a CPU a smaller network (--hidden 128 128) is sensible.",
-    )
-    p.add_argument("--config", help="training-scene TOML (the keys of `aeolus train-scene --config`)")
-    p.add_argument("--total-steps", type=int, default=defaults.total_steps, help="agent decisions (K)")
-    p.add_argument("--out", default="runs/ppo", help="directory for TensorBoard logs, checkpoints and policy.safetensors")
-    p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
-    p.add_argument("--lr", type=float, default=defaults.learning_rate)
-    p.add_argument("--gamma", type=float, default=defaults.gamma)
-    p.add_argument("--clip", type=float, default=defaults.clip)
-    p.add_argument("--lam", type=float, default=defaults.gae_lambda)
-    p.add_argument("--entropy", type=float, default=defaults.entropy_coef)
-    p.add_argument("--hidden", type=int, nargs="+", default=defaults.hidden)
-    p.add_argument("--batch-size", type=int, default=defaults.batch_size)
-    p.add_argument("--buffer-size", type=int, default=defaults.buffer_size)
-    p.add_argument("--time-horizon", type=int, default=defaults.time_horizon)
-    p.add_argument("--epochs", type=int, default=defaults.epochs)
-    p.add_argument("--value-clip", type=float, default=None)
-    p.add_argument("--no-normalize", action="store_true", help="do not normalise observations")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--checkpoint-every", type=int, default=defaults.checkpoint_every)
-    p.add_argument("--threads", type=int, default=None, help="torch threads")
-    a = p.parse_args(argv)
-    config = PPOConfig(
-        total_steps=a.total_steps,
-        learning_rate=a.lr,
-        gamma=a.gamma,
-        clip=a.clip,
-        gae_lambda=a.lam,
-        entropy_coef=a.entropy,
-        hidden=a.hidden,
-        batch_size=a.batch_size,
-        buffer_size=a.buffer_size,
-        time_horizon=a.time_horizon,
-        epochs=a.epochs,
-        value_clip=a.value_clip,
-        normalize_observations=not a.no_normalize,
-        seed=a.seed,
-        checkpoint_every=a.checkpoint_every,
-        threads=a.threads,
-    )
-    env = VecEnv(a.config)
-    result = train(env, config, out=a.out, resume=a.resume)
-    last = result["history"][-1] if result["history"] else {}
-    print(json.dumps({k: v for k, v in last.items() if isinstance(v, (int, float))}, indent=2))
-    return 0
+            print(f"\ninterrupted: checkpoint of {steps_done} decisions in {out} (--resume goes on)", file=sys.stderr)
+    finally:
+        if bar is not None:
+            bar.close()
+        if writer is not None:
+            writer.close()
+    return {"model": model, "rms": rms, "history": history, "interrupted": interrupted}

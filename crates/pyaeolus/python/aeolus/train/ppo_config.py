@@ -1,0 +1,44 @@
+"""The PPO hyperparameters, apart from the trainer so that the command line's help can show
+them without PyTorch."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["PPOConfig"]
+
+
+@dataclass
+class PPOConfig:
+    """PPO hyperparameters; the defaults are the paper's (Table 1)."""
+
+    total_steps: int = 200_000_000
+    """Agent decisions to train for (K)."""
+    learning_rate: float = 3e-4
+    gamma: float = 0.995
+    clip: float = 0.1
+    """ε of the clipped objective."""
+    gae_lambda: float = 0.99
+    entropy_coef: float = 0.01
+    """β, the policy randomisation strength."""
+    hidden: list[int] = field(default_factory=lambda: [1024, 1024, 1024])
+    """Hidden layer sizes (SiLU units)."""
+    batch_size: int = 4096
+    """Minibatch size of each gradient step."""
+    buffer_size: int = 65536
+    """Agent decisions collected before each update."""
+    time_horizon: int = 1024
+    """Steps after which a trajectory is cut and bootstrapped with its value."""
+    epochs: int = 3
+    value_clip: float | None = None
+    """Clip of the value update (None: no clip)."""
+    value_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    normalize_observations: bool = True
+    seed: int = 0
+    checkpoint_every: int = 10
+    """Updates between checkpoints (and policy exports)."""
+    checkpoint_minutes: float = 5.0
+    """Wall-clock minutes between checkpoints, whatever the updates (and one on Ctrl-C)."""
+    threads: int | None = None
+    """Torch threads (None: torch's default)."""
