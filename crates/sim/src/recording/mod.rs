@@ -236,11 +236,13 @@ impl Recorder {
         value: &T,
         ns: u64,
     ) -> Result<(), RecordingError> {
-        let json = serde_json::to_vec(value).map_err(|e| RecordingError::Io {
+        // Into the recorder's one buffer, as `log` does: no allocation per vessel per frame.
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, value).map_err(|e| RecordingError::Io {
             path: self.mcap.path().to_owned(),
             reason: format!("encoding a message: {e}"),
         })?;
-        self.mcap.write(channel, ns, &json)
+        self.mcap.write(channel, ns, &self.buffer)
     }
 
     /// Hull meshes (in each vessel's frame), terrain and waypoints (in `world`), forever.
