@@ -42,10 +42,15 @@ fn the_default_scenario_runs_and_summarises_every_vessel() {
                 "{name}.{key}: {s}"
             );
         }
-        // Two seconds at about 10 m/s.
+        // Two seconds at about the 5 m/s both start at.
         let d = s["distance_m"].as_f64().unwrap();
-        assert!((15.0..25.0).contains(&d), "{name}: {d} m");
+        assert!((6.0..14.0).contains(&d), "{name}: {d} m");
     }
+    // The ego vessel's encounter with the target is judged: the target crosses from its
+    // starboard side, so it gives way (rule 15).
+    let verdict = &v["colreg"]["target"];
+    assert_eq!(verdict["situation"], "crossing_give_way", "{verdict}");
+    assert_eq!(verdict["rule"], "15");
     // Same seed, any thread count: the same numbers.
     let again = aeolus(&[
         "run",

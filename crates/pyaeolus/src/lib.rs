@@ -225,7 +225,8 @@ impl Scene {
             PyArray1::from_slice(py, &b.nearest_target),
         )?;
         let terms = PyDict::new(py);
-        let rows: Vec<[f64; 14]> = b.terms.iter().map(RewardTerms::values).collect();
+        let rows: Vec<[f64; RewardTerms::NAMES.len()]> =
+            b.terms.iter().map(RewardTerms::values).collect();
         for (k, name) in RewardTerms::NAMES.iter().enumerate() {
             let column: Vec<f64> = rows.iter().map(|r| r[k]).collect();
             terms.set_item(*name, PyArray1::from_vec(py, column))?;
@@ -422,12 +423,30 @@ pub struct PyPolicy {
 
 #[pymethods]
 impl PyPolicy {
-    /// Loads an `aeolus-mlp-v1` safetensors file.
+    /// Loads an `aeolus-mlp-v1` safetensors file, or a shipped policy (`builtin:colav`).
     #[new]
     fn new(path: &str) -> PyResult<Self> {
-        let policy = aeolus_sim::policy::Policy::load(Path::new(path))
+        let policy = aeolus_sim::policy::Policy::open(path, Path::new("."))
             .map_err(|e| AssetError::new_err(e.to_string()))?;
         Ok(Self { policy })
+    }
+
+    /// Length of the observation it takes.
+    #[getter]
+    fn observation_length(&self) -> usize {
+        self.policy.observation_length()
+    }
+
+    /// The training scene's configuration it records (JSON), or None.
+    #[getter]
+    fn scene_json(&self) -> Option<String> {
+        self.policy.scene.clone()
+    }
+
+    /// Its source: the file or the built-in name it was loaded from.
+    #[getter]
+    fn name(&self) -> String {
+        self.policy.name.clone()
     }
 
     /// Actions float64 (n, 2) for observations float32 (n, observation length).
@@ -505,6 +524,25 @@ fn compact_sea_json() -> PyResult<String> {
     .map_err(value_error)
 }
 
+/// The names of the shipped policies (`builtin:NAME`).
+#[pyfunction]
+fn builtin_policies() -> Vec<&'static str> {
+    aeolus_sim::policy::builtin_policies()
+}
+
+/// The safetensors bytes of the shipped policy `name`; `AssetError` for another name.
+#[pyfunction]
+fn builtin_policy<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+    aeolus_sim::policy::builtin_policy(name)
+        .map(|b| pyo3::types::PyBytes::new(py, b))
+        .ok_or_else(|| {
+            AssetError::new_err(format!(
+                "no such built-in policy `{name}`: allowed {:?}",
+                aeolus_sim::policy::builtin_policies()
+            ))
+        })
+}
+
 /// The extension module `aeolus._aeolus`.
 #[pymodule]
 fn _aeolus(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -514,6 +552,8 @@ fn _aeolus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(set_threads, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_json, m)?)?;
     m.add_function(wrap_pyfunction!(compact_sea_json, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_policies, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_policy, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("LAYOUT_VERSION", aeolus_sim::task::LAYOUT_VERSION)?;
     m.add("OUTCOMES", Outcome::ALL.map(Outcome::name).to_vec())?;

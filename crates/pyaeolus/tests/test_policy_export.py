@@ -45,3 +45,50 @@ def test_a_policy_of_another_shape_is_refused(tmp_path):
         policy.act(np.zeros((1, 11), dtype=np.float32))
     with pytest.raises(ValueError, match="not a safetensors file|No such file"):
         aeolus.Policy(str(tmp_path / "missing.safetensors"))
+
+
+def test_a_loaded_policy_is_a_callable_that_the_benchmark_runs_natively(tmp_path):
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
+    obs_size = env.single_observation_space.shape[0]
+    torch.manual_seed(0)
+    model = ActorCritic(obs_size, 2, [16])
+    with torch.no_grad():
+        model.actor[-1].weight.normal_(0.0, 0.3)
+    path = tmp_path / "p.safetensors"
+    export_policy(model, RunningMeanStd(obs_size), path, scene=env.scene.config_json())
+    policy = aeolus.load_policy(path)
+    obs = env.reset(seed=0)[0]
+    # One observation gives one action; a batch gives a batch; both the native MLP's.
+    expected = aeolus.Policy(str(path)).act(obs)
+    assert np.array_equal(policy(obs), expected)
+    assert np.array_equal(policy(obs[0]), expected[0])
+    assert policy.scene["grid"] == 1
+    # `evaluate` runs it natively under its file's name, and as `policy:PATH`.
+    from aeolus.eval import evaluate
+
+    report = evaluate(policy, "imazu")
+    assert report["own"] == f"policy:{path}"
+    again = evaluate(f"policy:{path}", "imazu")
+    assert again["tallies"] == report["tallies"]
+    assert [c["min_separation"] for c in again["cases"]] == [c["min_separation"] for c in report["cases"]]
+    with pytest.raises(aeolus.AssetError, match="no such built-in policy"):
+        aeolus.load_policy("builtin:nonesuch")
+
+
+def test_the_shipped_policy_loads_by_name_and_fine_tunes():
+    """`builtin:colav` is embedded in the extension: it loads without a file, acts on the
+    training scene's observations, records how it was trained, and starts a fine-tuning."""
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import _initial
+
+    assert "colav" in aeolus.builtin_policies()
+    policy = aeolus.load_policy("builtin:colav")
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
+    obs = env.reset(seed=0)[0]
+    actions = policy(obs)
+    assert actions.shape == (2, 2) and np.all(np.abs(actions) <= 1.0)
+    assert policy.scene["encounters"] > 0 and policy.scene["rewards"]["colreg"]["weight"] > 0
+    model, rms = _initial(PPOConfig(init="builtin:colav"), obs.shape[1])
+    with torch.no_grad():
+        again = model.act(torch.from_numpy(rms.normalise(obs))).double().numpy()
+    assert np.abs(again - actions).max() <= 1e-5

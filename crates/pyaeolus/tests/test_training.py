@@ -102,7 +102,7 @@ def test_the_help_shows_every_default_and_needs_no_torch():
     assert "aeolus-usv[train]" in run.stderr and "Traceback" not in run.stderr, run.stderr
 
 
-@pytest.mark.parametrize("name", ["easy.toml", "waypoints.toml"])
+@pytest.mark.parametrize("name", ["easy.toml", "waypoints.toml", "colav.toml", "colav_traffic.toml"])
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
     from aeolus.train.cli import recipe
     from aeolus.train.trainer import PPOConfig
@@ -194,3 +194,89 @@ def test_collection_runs_on_one_torch_thread_and_updates_on_the_configured_ones(
         assert torch.get_num_threads() == 2, "the updates' thread count is restored"
     finally:
         torch.set_num_threads(before)
+
+
+def test_init_fine_tunes_from_a_checkpoint_or_an_exported_policy(tmp_path):
+    """`--init` starts from another run's network (its hidden sizes win over --hidden) and
+    normalisation; the exported file records the scene and hyperparameters it came from."""
+    from aeolus.train.cli import main
+    from aeolus.train import load_policy as load_torch
+
+    config = tmp_path / "scene.toml"
+    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n')
+    base = ["--config", str(config), "--buffer-size", "128", "--batch-size", "64", "--total-steps", "256"]
+    assert main(base + ["--out", str(tmp_path / "a"), "--hidden", "16", "8"]) == 0
+    first, first_rms = load_torch(tmp_path / "a" / "policy.safetensors")
+    for source in ("a/checkpoint.pt", "a/policy.safetensors"):
+        out = tmp_path / source.replace("/", "_")
+        assert main(base + ["--out", str(out), "--hidden", "64", "--init", str(tmp_path / source)]) == 0
+        tuned, tuned_rms = load_torch(out / "policy.safetensors")
+        assert [m.out_features for m in tuned.actor if hasattr(m, "out_features")] == [16, 8, 2]
+        # It went on learning from the first run's weights and statistics.
+        assert tuned_rms.var.shape == first_rms.var.shape
+        assert not np.allclose(tuned_rms.mean, first_rms.mean)
+        assert torch.allclose(tuned.log_std, first.log_std, atol=0.2)
+    policy = aeolus.load_policy(tmp_path / "a" / "policy.safetensors")
+    assert policy.scene["grid"] == 1 and policy.scene["islands"] is False
+    # A policy for another observation is refused by name.
+    other = tmp_path / "other.toml"
+    other.write_text('grid = 1\nagents_per_area = 1\nislands = false\n[sea.calm]\n[sonar]\nrays = 9\n')
+    with pytest.raises(aeolus.ConfigError, match="takes .* observations") as e:
+        main(["--config", str(other), "--out", str(tmp_path / "c"), "--total-steps", "64",
+              "--init", str(tmp_path / "a" / "checkpoint.pt")])
+    assert e.value.key == "init"
+
+
+def test_the_learning_curves_are_drawn_from_the_tensorboard_logs(tmp_path):
+    pytest.importorskip("PIL")
+    from PIL import Image
+
+    from aeolus.train.cli import main
+    from aeolus.train.curves import main as curves, read_run
+
+    config = tmp_path / "scene.toml"
+    # Episodes of 10 decisions, so that every update logs its episodes.
+    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\nmax_steps = 50\n[sea.calm]\n')
+    args = ["--config", str(config), "--buffer-size", "128", "--batch-size", "64", "--hidden", "16"]
+    assert main(args + ["--out", str(tmp_path / "one"), "--total-steps", "512"]) == 0
+    assert main(args + ["--out", str(tmp_path / "two"), "--total-steps", "256",
+                        "--init", str(tmp_path / "one" / "checkpoint.pt")]) == 0
+    ratio = read_run(str(tmp_path / "one"), "Environment/Episode Length Ratio")
+    assert list(ratio.x) == [128, 256, 384, 512]
+    # Episodes end at the limit: a length ratio of 1 (unless a waypoint was reached).
+    assert np.all(ratio.y <= 1.0 + 1e-6) and np.any(ratio.y > 0.9)
+    out = tmp_path / "curves.png"
+    assert curves([str(tmp_path / "one"), str(tmp_path / "two"), "--out", str(out)]) == 0
+    image = np.asarray(Image.open(out).convert("RGB"))
+    assert image.shape == (440, 1500, 3)
+    # Both runs are drawn in their colours (red, then blue).
+    assert np.any(np.all(image == (214, 48, 39), axis=-1)) and np.any(np.all(image == (33, 102, 172), axis=-1))
+    # RUN@N draws a run's first N decisions.
+    assert curves([f"{tmp_path / 'one'}@256", str(tmp_path / "two"), "--out", str(out)]) == 0
+    assert curves([str(tmp_path / "missing"), "--out", str(out)]) == 2
+
+
+def test_traffic_agents_steer_for_their_waypoints_and_are_not_trained_on(tmp_path):
+    from aeolus.train.cli import main
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import traffic_actions, traffic_mask
+
+    # The last of each area's agents.
+    assert traffic_mask(3, 6, 1).tolist() == [False, False, True, False, False, True]
+    with pytest.raises(aeolus.ConfigError) as e:
+        traffic_mask(2, 4, 2)
+    assert e.value.key == "traffic"
+    # The helm: thrust as configured, yaw 4·β clipped.
+    obs = np.zeros((3, 285), dtype=np.float32)
+    obs[:, 1] = [-0.5, 0.1, 0.0]
+    np.testing.assert_allclose(traffic_actions(obs, PPOConfig(traffic_thrust=0.2)),
+                               [[0.2, -1.0], [0.2, 0.4], [0.2, 0.0]], rtol=1e-6)
+    # One learner and one traffic vessel: the decisions counted are the learner's only.
+    config = tmp_path / "scene.toml"
+    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n[ppo]\ntraffic = 1\n')
+    out = tmp_path / "run"
+    assert main(["--config", str(config), "--out", str(out), "--hidden", "8", "--buffer-size", "64",
+                 "--batch-size", "32", "--total-steps", "128"]) == 0
+    state = torch.load(out / "checkpoint.pt", weights_only=False)
+    assert state["steps"] == 128 and state["update"] == 2  # 64 steps of one learner each
+    assert state["config"]["traffic"] == 1

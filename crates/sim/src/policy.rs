@@ -3,10 +3,104 @@
 
 use std::path::Path;
 
+use aeolus_sensors::{RadarSpec, SonarSpec};
 use safetensors::SafeTensors;
 use safetensors::tensor::Dtype;
 
-use crate::task::LAYOUT_VERSION;
+use crate::task::{LAYOUT_VERSION, ObservationLayout, ObservationSpec};
+use crate::training::TrainingSpec;
+
+include!(concat!(env!("OUT_DIR"), "/builtin_policies.rs"));
+
+/// The prefix that names a shipped policy (`builtin:colav`) where a policy file is asked for.
+pub const BUILTIN_PREFIX: &str = "builtin:";
+
+/// The names of the shipped policies (`assets/policies/NAME.safetensors`, embedded when
+/// the crate is built).
+pub fn builtin_policies() -> Vec<&'static str> {
+    BUILTIN_POLICIES.iter().map(|(name, _)| *name).collect()
+}
+
+/// The bytes of the shipped policy `name`.
+pub fn builtin_policy(name: &str) -> Option<&'static [u8]> {
+    BUILTIN_POLICIES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, bytes)| *bytes)
+}
+
+/// The sensors a policy observes through and how often it decides: those of the training
+/// scene it was trained in (its file's `scene` metadata), so that it runs in any scenario
+/// whatever that scenario's own sensors; the defaults below for a file without it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PolicySensors {
+    /// The sonar. Default: the training scene's default (a ping every 0.1 s).
+    pub sonar: SonarSpec,
+    /// The radar.
+    pub radar: RadarSpec,
+    /// The observation.
+    pub observation: ObservationSpec,
+    /// Physics steps per decision. Default 5.
+    pub decision_period: usize,
+}
+
+impl Default for PolicySensors {
+    fn default() -> Self {
+        Self::of(&TrainingSpec::default())
+    }
+}
+
+/// The sensor keys of a training scene's configuration, read leniently: the other keys are
+/// ignored (a policy trained by a later version, whose scene has keys this one does not
+/// know, still runs), and a missing one is the training scene's default.
+#[derive(serde::Deserialize)]
+#[serde(default)]
+struct RecordedSensors {
+    sonar: SonarSpec,
+    radar: RadarSpec,
+    observation: ObservationSpec,
+    decision_period: usize,
+}
+
+impl Default for RecordedSensors {
+    fn default() -> Self {
+        let s = PolicySensors::default();
+        Self {
+            sonar: s.sonar,
+            radar: s.radar,
+            observation: s.observation,
+            decision_period: s.decision_period,
+        }
+    }
+}
+
+impl From<RecordedSensors> for PolicySensors {
+    fn from(r: RecordedSensors) -> Self {
+        Self {
+            sonar: r.sonar,
+            radar: r.radar,
+            observation: r.observation,
+            decision_period: r.decision_period,
+        }
+    }
+}
+
+impl PolicySensors {
+    /// The sensors of a training scene.
+    pub fn of(spec: &TrainingSpec) -> Self {
+        Self {
+            sonar: spec.sonar,
+            radar: spec.radar,
+            observation: spec.observation,
+            decision_period: spec.decision_period,
+        }
+    }
+
+    /// The observation layout they give.
+    pub fn layout(&self) -> ObservationLayout {
+        ObservationLayout::new(self.sonar.rays, &self.observation)
+    }
+}
 
 /// What is wrong with a policy file.
 #[derive(Debug, thiserror::Error)]
@@ -60,6 +154,12 @@ pub struct Policy {
     obs_clip: f32,
     /// The observation layout version it was trained on.
     pub layout_version: u32,
+    /// The sensors and decision period it was trained with.
+    pub sensors: PolicySensors,
+    /// The training scene's configuration (JSON), when the file records it.
+    pub scene: Option<String>,
+    /// The trainer's hyperparameters (JSON), when the file records them.
+    pub ppo: Option<String>,
     /// The file it was loaded from (or the name given to [`Policy::from_bytes`]).
     pub name: String,
 }
@@ -121,6 +221,30 @@ fn read_layers(st: &SafeTensors<'_>, count: usize, name: &str) -> Result<Vec<Lin
 }
 
 impl Policy {
+    /// The policy `source` names: a shipped one (`builtin:NAME`) or a file, relative to
+    /// `base` unless absolute.
+    pub fn open(source: &str, base: &Path) -> Result<Self, PolicyError> {
+        if let Some(name) = source.strip_prefix(BUILTIN_PREFIX) {
+            let bytes = builtin_policy(name).ok_or_else(|| {
+                bad!(
+                    source,
+                    "no such built-in policy: allowed {:?}",
+                    builtin_policies()
+                        .iter()
+                        .map(|n| format!("{BUILTIN_PREFIX}{n}"))
+                        .collect::<Vec<_>>()
+                )
+            })?;
+            return Self::from_bytes(bytes, source);
+        }
+        let path = Path::new(source);
+        if path.is_absolute() {
+            Self::load(path)
+        } else {
+            Self::load(&base.join(path))
+        }
+    }
+
     /// Reads an `aeolus-mlp-v1` safetensors file; errors name the file and what is wrong
     /// (a missing tensor, a shape that does not chain, another layout version).
     pub fn load(path: &Path) -> Result<Self, PolicyError> {
@@ -182,12 +306,32 @@ impl Policy {
         if layers.last().map(|l| l.outputs) != Some(2) {
             return Err(bad!(name, "the last layer must give 2 actions"));
         }
+        let scene = meta.get("scene").cloned();
+        let sensors = match &scene {
+            Some(json) => serde_json::from_str::<RecordedSensors>(json)
+                .map_err(|e| bad!(name, "metadata `scene`: {e}"))?
+                .into(),
+            None => PolicySensors::default(),
+        };
+        // A file without the scene is checked where it is put to use
+        // ([`crate::world::PolicyPilot::check`]): it may be a network of its own.
+        let len = sensors.layout().len;
+        if scene.is_some() && len != first.inputs {
+            return Err(bad!(
+                name,
+                "it takes {} observations; the sensors it was trained with give {len}",
+                first.inputs
+            ));
+        }
         Ok(Self {
             layers,
             obs_mean,
             obs_var,
             obs_clip,
             layout_version,
+            sensors,
+            scene,
+            ppo: meta.get("ppo").cloned(),
             name: name.to_owned(),
         })
     }

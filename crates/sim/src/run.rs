@@ -7,7 +7,10 @@ use std::time::Instant;
 use glam::DVec3;
 use serde::Serialize;
 
+use aeolus_colreg::{ScoreParams, judge, pair_metrics};
+
 use crate::error::SimError;
+use crate::eval::run::{CaseRun, sample};
 use crate::recording::Recorder;
 pub use crate::recording::RecordingSummary;
 use crate::world::{CollisionFlags, Pilots, ScenarioSpec, World, WorldModel};
@@ -84,6 +87,91 @@ pub struct RunSummary {
     pub pairs: String,
     /// Per vessel, by name.
     pub vessels: BTreeMap<String, VesselSummary>,
+    /// The first vessel's encounter with each other vessel, by the other's name, judged
+    /// as `aeolus eval` judges a case's (rules 13-17, `aeolus_colreg`'s default
+    /// thresholds, tracks sampled every 0.2 s). Empty with one vessel or more than
+    /// [`ALL_PAIRS_UP_TO`].
+    pub colreg: BTreeMap<String, EncounterVerdict>,
+}
+
+/// The verdict on one encounter of the first vessel (see [`RunSummary::colreg`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct EncounterVerdict {
+    /// The situation, classified when the risk of collision arose.
+    pub situation: aeolus_colreg::Situation,
+    /// The rule judged ("13", "14", "15", or "—" for a safe passing).
+    pub rule: String,
+    /// Whether every requirement of the rule was met.
+    pub passed: bool,
+    /// The score in [0, 1].
+    pub score: f64,
+    /// Closest distance between the centres, m.
+    pub min_distance_m: f64,
+    /// The requirements that failed, in words.
+    pub failures: Vec<String>,
+}
+
+/// The first vessel's tracks and contacts, sampled for its verdicts.
+struct Judge {
+    run: CaseRun,
+    touched: Vec<bool>,
+    every: u64,
+}
+
+impl Judge {
+    /// A judge of `world`'s first vessel, or none where there is nothing (or too much) to
+    /// judge.
+    fn new(world: &World, dt: f64) -> Option<Self> {
+        let n = world.vessels.len();
+        if !(2..=ALL_PAIRS_UP_TO).contains(&n) {
+            return None;
+        }
+        let mut run = CaseRun::empty(world, glam::DVec2::ZERO);
+        let mut touched = vec![false; n - 1];
+        sample(world, &mut run, &mut touched);
+        Some(Self {
+            run,
+            touched,
+            every: (0.2 / dt).round().max(1.0) as u64,
+        })
+    }
+
+    fn add_step(&mut self, world: &World, step: u64) {
+        for (k, t) in self.touched.iter_mut().enumerate() {
+            *t |= world.touching(0, k + 1);
+        }
+        if step % self.every == 0 {
+            sample(world, &mut self.run, &mut self.touched);
+        }
+    }
+
+    fn verdicts(self) -> BTreeMap<String, EncounterVerdict> {
+        let p = ScoreParams::default();
+        let own = &self.run.tracks[0];
+        self.run.tracks[1..]
+            .iter()
+            .enumerate()
+            .map(|(k, target)| {
+                let m = pair_metrics(
+                    own,
+                    target,
+                    Some(&self.run.hull_gaps[k]),
+                    Some(&self.run.contacts[k]),
+                    &p,
+                );
+                let v = judge(&m, &p);
+                let verdict = EncounterVerdict {
+                    situation: m.situation,
+                    rule: v.rule,
+                    passed: v.passed,
+                    score: v.score,
+                    min_distance_m: m.min_distance,
+                    failures: v.failures,
+                };
+                (target.name.clone(), verdict)
+            })
+            .collect()
+    }
 }
 
 /// Options of [`run_scenario`] beyond the scenario itself.
@@ -141,6 +229,7 @@ pub fn run_scenario_with(
     let mut done = 0;
     let total = (spec.duration / spec.dt).round() as u64;
     let mut tally = Tally::new(&world);
+    let mut judge = Judge::new(&world, spec.dt);
     let mut interrupted = false;
     let start = Instant::now();
     for step in 1..=total {
@@ -155,6 +244,9 @@ pub fn run_scenario_with(
         world.step();
         tally.add_step(&world);
         tally.add_events(&world, &pilots);
+        if let Some(j) = judge.as_mut() {
+            j.add_step(&world, step);
+        }
         done = step;
         progress(step, total);
         if let Some(r) = recorder.as_mut() {
@@ -188,6 +280,7 @@ pub fn run_scenario_with(
             "all".into()
         },
         vessels,
+        colreg: judge.map(Judge::verdicts).unwrap_or_default(),
     };
     Ok((world, summary))
 }

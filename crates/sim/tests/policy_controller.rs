@@ -9,6 +9,7 @@ use std::path::Path;
 use aeolus_sim::policy::Policy;
 use aeolus_sim::run::run_scenario;
 use aeolus_sim::task::{LAYOUT_VERSION, ObservationLayout, ObservationSpec};
+use aeolus_sim::training::TrainingSpec;
 use aeolus_sim::world::{ControllerSpec, ScenarioSpec, StartPose, VesselEntry};
 use safetensors::tensor::{Dtype, TensorView};
 
@@ -18,14 +19,19 @@ fn bytes(v: &[f32]) -> Vec<u8> {
 
 /// A two-layer MLP: hidden h = SiLU(±a·β), output [0.7, (4/a)·(h₁ − h₂)].
 fn steering_policy(version: u32) -> Vec<u8> {
-    let len = ObservationLayout::new(50, &ObservationSpec::default()).len;
+    steering_policy_with(version, 0.7, 50, None)
+}
+
+/// [`steering_policy`] at `thrust`, for `rays` sonar rays, with `scene` metadata.
+fn steering_policy_with(version: u32, thrust: f32, rays: usize, scene: Option<String>) -> Vec<u8> {
+    let len = ObservationLayout::new(rays, &ObservationSpec::default()).len;
     let a = 0.5f32;
     let mut w0 = vec![0.0f32; 2 * len];
     w0[1] = a; // row 0 reads β (index 1)
     w0[len + 1] = -a;
     let b0 = vec![0.0f32; 2];
     let w1 = vec![0.0, 0.0, 4.0 / a, -4.0 / a];
-    let b1 = vec![0.7, 0.0];
+    let b1 = vec![thrust, 0.0];
     let mean = vec![0.0f32; len];
     let var = vec![1.0f32; len];
     let data = [
@@ -49,6 +55,7 @@ fn steering_policy(version: u32) -> Vec<u8> {
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
+    .chain(scene.map(|s| ("scene".to_string(), s)))
     .collect();
     safetensors::tensor::serialize(views, Some(meta)).unwrap()
 }
@@ -86,6 +93,7 @@ fn a_policy_steers_a_vessel_through_its_waypoints() {
         ControllerSpec::Policy {
             path: "steer.safetensors".into(),
             radius: 15.0,
+            speed: None,
         },
         90.0,
     );
@@ -134,6 +142,7 @@ fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
             ControllerSpec::Policy {
                 path: file.into(),
                 radius: 15.0,
+                speed: None,
             },
             1.0,
         );
@@ -145,5 +154,124 @@ fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
             err.contains("vessels[0].controller.path") && err.contains(expected),
             "{err}"
         );
+    }
+}
+
+/// The training scene's configuration with `rays` sonar rays, as JSON.
+fn scene_with_rays(rays: usize) -> String {
+    let mut spec = TrainingSpec::default();
+    spec.sonar.rays = rays;
+    serde_json::to_string(&spec).unwrap()
+}
+
+#[test]
+fn a_policy_observes_through_the_sensors_it_was_trained_with() {
+    // Trained with 9 sonar rays: its input is shorter than the default sensors give, and
+    // it still runs, with its own sonar.
+    let bytes = steering_policy_with(LAYOUT_VERSION, 0.7, 9, Some(scene_with_rays(9)));
+    let p = Policy::from_bytes(&bytes, "nine").unwrap();
+    assert_eq!(p.sensors.sonar.rays, 9);
+    assert_eq!(p.observation_length(), p.sensors.layout().len);
+    let dir = std::env::temp_dir().join(format!("aeolus-policy-nine-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("nine.safetensors"), &bytes).unwrap();
+    let mut spec = ScenarioSpec::calm_trial(
+        "motorboat",
+        StartPose::default(),
+        ControllerSpec::Policy {
+            path: "nine.safetensors".into(),
+            radius: 15.0,
+            speed: None,
+        },
+        60.0,
+    );
+    spec.vessels[0].waypoints = vec![[150.0, 100.0]];
+    let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
+    assert_eq!(summary.vessels["motorboat"].waypoints_reached, 1);
+    // A scene written by a later version, with a key this one does not know: its sensors
+    // are read all the same.
+    let mut later: serde_json::Value = serde_json::from_str(&scene_with_rays(9)).unwrap();
+    later["from_a_later_version"] = serde_json::json!(1);
+    let bytes = steering_policy_with(LAYOUT_VERSION, 0.7, 9, Some(later.to_string()));
+    assert_eq!(
+        Policy::from_bytes(&bytes, "later")
+            .unwrap()
+            .sensors
+            .sonar
+            .rays,
+        9
+    );
+    // Weights for 9 rays with a scene of 50: refused, naming what the sensors give.
+    let wrong = steering_policy_with(LAYOUT_VERSION, 0.7, 9, Some(scene_with_rays(50)));
+    let err = Policy::from_bytes(&wrong, "wrong").unwrap_err().to_string();
+    assert!(
+        err.contains("the sensors it was trained with give"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_cruise_speed_caps_the_policys_thrust() {
+    // Full thrust: about 20 m/s on calm water; held to 5 m/s, it cruises at 5 and a few
+    // tenths (the proportional cap's steady error).
+    let dir = std::env::temp_dir().join(format!("aeolus-policy-cruise-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("full.safetensors"),
+        steering_policy_with(LAYOUT_VERSION, 1.0, 50, None),
+    )
+    .unwrap();
+    let final_speed = |speed: Option<f64>| {
+        let mut spec = ScenarioSpec::calm_trial(
+            "motorboat",
+            StartPose::default(),
+            ControllerSpec::Policy {
+                path: "full.safetensors".into(),
+                radius: 15.0,
+                speed,
+            },
+            30.0,
+        );
+        spec.vessels[0].waypoints = vec![[5000.0, 0.0]];
+        let model = aeolus_sim::world::WorldModel::compile(&spec, &dir).unwrap();
+        let mut world = aeolus_sim::world::World::new(model.clone(), 0).unwrap();
+        let mut pilots = aeolus_sim::world::Pilots::new(&model);
+        for _ in 0..1500 {
+            pilots.act(&mut world);
+            world.step();
+        }
+        world.body_state(0).linear_velocity.truncate().length()
+    };
+    let capped = final_speed(Some(5.0));
+    assert!((5.0..5.8).contains(&capped), "{capped} m/s");
+    assert!(final_speed(None) > 15.0);
+    // Out of range: named.
+    let mut spec = ScenarioSpec::calm_trial(
+        "motorboat",
+        StartPose::default(),
+        ControllerSpec::Policy {
+            path: "full.safetensors".into(),
+            radius: 15.0,
+            speed: Some(-1.0),
+        },
+        1.0,
+    );
+    spec.vessels[0].waypoints = vec![[100.0, 0.0]];
+    let err = aeolus_sim::world::World::from_spec(&spec, &dir)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("vessels[0].controller.speed"), "{err}");
+}
+
+#[test]
+fn an_unknown_builtin_policy_lists_the_shipped_ones() {
+    let err = Policy::open("builtin:nonesuch", Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no such built-in policy"), "{err}");
+    for name in aeolus_sim::policy::builtin_policies() {
+        assert!(err.contains(&format!("builtin:{name}")), "{err}");
+        let p = Policy::open(&format!("builtin:{name}"), Path::new(".")).unwrap();
+        assert_eq!(p.observation_length(), p.sensors.layout().len);
     }
 }

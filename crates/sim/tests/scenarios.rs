@@ -30,6 +30,15 @@ fn head_on_autopilots_without_avoidance_collide() {
         "{cpa:?}"
     );
     assert_eq!(ego.waypoint_times_s.len(), ego.waypoints_reached);
+    // The first vessel's encounter is judged: head-on, failed by the collision.
+    let verdict = &summary.colreg["target"];
+    assert_eq!(verdict.situation, aeolus_colreg::Situation::HeadOn);
+    assert_eq!(verdict.rule, "14");
+    assert!(
+        !verdict.passed && verdict.failures.iter().any(|f| f == "collision"),
+        "{verdict:?}"
+    );
+    assert!(verdict.min_distance_m < 8.0, "{verdict:?}");
     // They met about 250 m from each start, at the 10 m/s the autopilots hold.
     assert!(
         (ego.mean_speed_m_s - 10.0).abs() < 1.5,
@@ -53,6 +62,19 @@ fn offset_tracks_pass_clear() {
     assert!(ego.collided_with.is_empty());
     assert!(ego.min_separation_m["target"] > 30.0 && ego.min_separation_m["target"] < 60.0);
     assert_eq!(ego.waypoint_times_s.len(), ego.waypoints_reached);
+    // 50 m apart (under the 60 m risk distance) on reciprocal courses: head-on, and as
+    // neither altered course to starboard, failed, though safely apart.
+    let verdict = &summary.colreg["target"];
+    assert_eq!(verdict.situation, aeolus_colreg::Situation::HeadOn);
+    assert!(!verdict.passed, "{verdict:?}");
+    assert!(
+        verdict.failures.iter().all(|f| f != "collision"),
+        "{verdict:?}"
+    );
+    assert!(
+        verdict.failures.iter().any(|f| f.contains("starboard")),
+        "{verdict:?}"
+    );
 }
 
 #[test]

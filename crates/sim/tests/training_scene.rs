@@ -347,3 +347,33 @@ fn areas_fill_part_of_the_grid() {
     .to_string();
     assert!(err.contains("`areas`") && err.contains("1 to 4"), "{err}");
 }
+
+#[test]
+fn agents_track_only_the_vessels_of_their_own_area_unless_asked() {
+    // Areas of 200 m under a 500 m radar: every vessel is in range of every other.
+    let spec = |see: bool| TrainingSpec {
+        area_size: 200.0,
+        spawn_margin: 20.0,
+        islands: false,
+        sensors_see_other_areas: see,
+        ..small(2)
+    };
+    let tracked_areas = |see: bool| {
+        let mut scene = TrainingScene::new(&spec(see), Path::new(".")).unwrap();
+        rollout(&mut scene, 20);
+        let mut pairs = Vec::new();
+        for a in &scene.agents {
+            for t in &a.radar.tracks {
+                pairs.push((a.area, scene.agents[t.target].area));
+            }
+        }
+        pairs
+    };
+    let own = tracked_areas(false);
+    assert!(
+        !own.is_empty() && own.iter().all(|(a, b)| a == b),
+        "{own:?}"
+    );
+    let all = tracked_areas(true);
+    assert!(all.iter().any(|(a, b)| a != b), "{all:?}");
+}

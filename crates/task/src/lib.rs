@@ -31,6 +31,7 @@ pub mod error;
 pub mod observation;
 pub mod outcome;
 pub mod reward;
+pub mod shaping;
 
 pub use error::ParamError;
 pub use observation::{
@@ -39,3 +40,7 @@ pub use observation::{
 };
 pub use outcome::{EpisodeStatus, Outcome, outcome, terminal_reward};
 pub use reward::{RewardInput, RewardParams, RewardTerms, step_reward};
+pub use shaping::{
+    ColregShaping, EncounterMemory, OwnMotion, classify_track, colreg_shaping, shaping_term,
+    update_situations,
+};

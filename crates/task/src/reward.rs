@@ -14,6 +14,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, check};
+use crate::shaping::{ColregShaping, EncounterMemory, OwnMotion, colreg_shaping};
 
 /// The reward constants of Table 1. Every field has a default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -34,6 +35,9 @@ pub struct RewardParams {
     /// Speed margin U_up below U_max where the velocity factor falls, m/s (eq. 52).
     /// Default: U_max/5.
     pub speed_margin: Option<f64>,
+    /// The COLREG shaping reward r_C (not the paper's; see [`crate::shaping`]). Default:
+    /// off (weight 0).
+    pub colreg: ColregShaping,
 }
 
 impl Default for RewardParams {
@@ -46,6 +50,7 @@ impl Default for RewardParams {
             collision_terminal: -3.0,
             waypoint: 3.0,
             speed_margin: None,
+            colreg: ColregShaping::default(),
         }
     }
 }
@@ -70,7 +75,7 @@ impl RewardParams {
         if let Some(margin) = self.speed_margin {
             check(key("speed_margin"), margin, 1e-3, 100.0, " m/s")?;
         }
-        Ok(())
+        self.colreg.validate(&key("colreg"))
     }
 }
 
@@ -95,6 +100,9 @@ pub struct RewardInput<'a> {
     pub max_speed: f64,
     /// T_max of eq. (32), steps.
     pub max_steps: f64,
+    /// The encounters under way (read by the COLREG shaping only; see
+    /// [`crate::shaping::update_situations`]).
+    pub encounters: &'a [EncounterMemory],
 }
 
 /// Every term of one step's reward, by name (eq. 48-63).
@@ -108,7 +116,9 @@ pub struct RewardTerms {
     pub r_d: f64,
     /// Time penalty r_X = −1/T_max.
     pub r_x: f64,
-    /// r_Total = r_N + r_S + r_D + r_X (eq. 50).
+    /// COLREG shaping reward r_C ([`crate::shaping`]; 0 unless enabled).
+    pub r_c: f64,
+    /// r_Total = r_N + r_S + r_D + r_X (eq. 50), + r_C when the shaping is enabled.
     pub r_total: f64,
     /// The collision reward applied this step (r_Col when o_Col = 1, else 0).
     pub r_col: f64,
@@ -132,11 +142,12 @@ pub struct RewardTerms {
 
 impl RewardTerms {
     /// Names of the terms, in the order of [`RewardTerms::values`].
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 15] = [
         "r_n",
         "r_s",
         "r_d",
         "r_x",
+        "r_c",
         "r_total",
         "r_col",
         "reward",
@@ -150,12 +161,13 @@ impl RewardTerms {
     ];
 
     /// Every term, in the order of [`RewardTerms::NAMES`].
-    pub fn values(&self) -> [f64; 14] {
+    pub fn values(&self) -> [f64; 15] {
         [
             self.r_n,
             self.r_s,
             self.r_d,
             self.r_x,
+            self.r_c,
             self.r_total,
             self.r_col,
             self.reward,
@@ -177,6 +189,7 @@ impl std::ops::AddAssign for RewardTerms {
         self.r_s += b.r_s;
         self.r_d += b.r_d;
         self.r_x += b.r_x;
+        self.r_c += b.r_c;
         self.r_total += b.r_total;
         self.r_col += b.r_col;
         self.reward += b.reward;
@@ -346,7 +359,8 @@ pub fn orbital_reward(track: &Track, reward_scale: f64) -> f64 {
         - 2.0 * v / (v + (0.25 * d).abs().exp())
 }
 
-/// Eq. (48)-(59): every term of one step's reward.
+/// Eq. (48)-(59): every term of one step's reward, with the COLREG shaping r_C of
+/// [`crate::shaping`] added to r_Total when `params.colreg` enables it.
 pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerms {
     let speed = input.velocity.length();
     let heading = input.forward.y.atan2(input.forward.x);
@@ -369,7 +383,12 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
         .min_by(|a, b| a.distance.total_cmp(&b.distance))
         .map_or(0.0, |t| colreg_factor(starboard_deg(t.bearing)));
     let r_x = -1.0 / input.max_steps;
-    let r_total = r_n + r_s + r_d + r_x;
+    let own = OwnMotion {
+        velocity: input.velocity,
+        heading,
+    };
+    let r_c = colreg_shaping(&own, input.tracks, input.encounters, &params.colreg);
+    let r_total = r_n + r_s + r_d + r_x + r_c;
     let (reward, r_col) = if input.collision {
         (params.collision, params.collision)
     } else {
@@ -380,6 +399,7 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
         r_s,
         r_d,
         r_x,
+        r_c,
         r_total,
         r_col,
         reward,

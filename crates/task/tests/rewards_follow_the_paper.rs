@@ -50,6 +50,7 @@ fn input<'a>(sonar: &'a [SonarReturn], tracks: &'a [Track]) -> RewardInput<'a> {
         tracks,
         max_speed: 25.0,
         max_steps: 10_000.0,
+        encounters: &[],
     }
 }
 
@@ -248,6 +249,7 @@ proptest! {
             tracks: &tracks,
             max_speed: 25.0,
             max_steps: 10_000.0,
+            encounters: &[],
         };
         let t = step_reward(&i, &RewardParams::default());
         for v in [t.r_n, t.r_s, t.r_d, t.r_x, t.r_total, t.reward, t.omega, t.u_f,

@@ -17,6 +17,7 @@ import gymnasium as _gym
 from ._aeolus import LAYOUT_VERSION, OUTCOMES, AssetError, ConfigError, Encounter, Policy, Scene, __version__, set_threads
 from .config import load_config
 from .env import ColavEnv, WaypointEnv, autopilot_action
+from .policy import LoadedPolicy, builtin_policies, load_policy
 from .vector import VecEnv, make_spaces
 
 __all__ = [
@@ -25,13 +26,16 @@ __all__ = [
     "AssetError",
     "ConfigError",
     "ColavEnv",
+    "LoadedPolicy",
     "Policy",
     "Scene",
     "VecEnv",
     "WaypointEnv",
     "__version__",
     "autopilot_action",
+    "builtin_policies",
     "load_config",
+    "load_policy",
     "make_spaces",
     "parallel_env",
     "set_threads",

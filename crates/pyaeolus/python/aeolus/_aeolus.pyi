@@ -14,6 +14,8 @@ __all__ = [
     "Policy",
     "Scene",
     "__version__",
+    "builtin_policies",
+    "builtin_policy",
     "compact_sea_json",
     "evaluate_json",
     "set_threads",
@@ -99,6 +101,19 @@ class Policy:
     def __new__(cls, path: str) -> Policy: ...
     def act(self, observations: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
         """Actions (n, 2) for observations (n, observation length)."""
+    @property
+    def observation_length(self) -> int: ...
+    @property
+    def scene_json(self) -> str | None:
+        """The training scene's configuration it records (JSON), or None."""
+    @property
+    def name(self) -> str: ...
+
+def builtin_policies() -> list[str]:
+    """The names of the shipped policies (`builtin:NAME`)."""
+
+def builtin_policy(name: str) -> bytes:
+    """The safetensors bytes of the shipped policy `name`."""
 
 def evaluate_json(suite: str, own: str = "autopilot", repeat: int = 1, seed: int = 0) -> str:
     """A COLREG encounter suite run under `own`; the report as JSON."""

@@ -19,12 +19,17 @@ import time
 import numpy as np
 
 from ._aeolus import Encounter, evaluate_json
+from .policy import LoadedPolicy
 
 __all__ = ["evaluate", "to_dataframe"]
 
 
 def _own_name(own: Any) -> str:
-    if isinstance(own, os.PathLike) or (isinstance(own, str) and own.endswith(".safetensors")):
+    if isinstance(own, LoadedPolicy):
+        return f"policy:{own.source}"
+    if isinstance(own, os.PathLike) or (
+        isinstance(own, str) and own.endswith(".safetensors") and not own.startswith("policy:")
+    ):
         return f"policy:{os.fspath(own)}"
     if isinstance(own, str):
         return own
@@ -45,13 +50,15 @@ def evaluate(
     the own ship under `own` and returns the report.
 
     `own` is a controller name (`"autopilot"`, `"velocity_obstacle[:truth]"`,
-    `"sbmpc[:truth]"`), the path of a policy exported by `python -m aeolus.train` (both
-    run natively, cases in parallel), or a callable from the paper's observation (float32,
+    `"sbmpc[:truth]"`, `"policy:builtin:colav"`), the path of a policy exported by
+    `python -m aeolus.train` or one loaded by `aeolus.load_policy` (these run natively,
+    cases in parallel, with the policy's own sensors and held to the suite's own-ship
+    speed), or another callable from the paper's observation (float32,
     the training scene's layout; `config` sets its sensors as `TrainingSpec` keys) to an
     action (thrust, yaw) in [-1, 1], called every decision, the cases one after another.
     Raises `aeolus.ConfigError` for a bad suite or controller and `aeolus.AssetError` for
     a missing policy."""
-    if callable(own):
+    if callable(own) and not isinstance(own, LoadedPolicy):
         return _evaluate_callable(own, os.fspath(suite), int(repeat), int(seed), config)
     return json.loads(evaluate_json(os.fspath(suite), _own_name(own), int(repeat), int(seed)))
 

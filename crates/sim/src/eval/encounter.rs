@@ -54,6 +54,8 @@ pub struct EncounterEnv {
     collision_steps: u64,
     sonar: Vec<SonarReturn>,
     radar: RadarState,
+    /// The encounters under way for the COLREG shaping (see `task::update_situations`).
+    encounters: Vec<crate::task::EncounterMemory>,
     since_ping: f64,
     /// The tracks for the scores, sampled every 0.2 s.
     run: CaseRun,
@@ -88,6 +90,7 @@ impl EncounterEnv {
             collision_steps: 0,
             sonar: Vec::new(),
             radar: RadarState::default(),
+            encounters: Vec::new(),
             since_ping: 0.0,
             run,
             touched: Vec::new(),
@@ -134,6 +137,7 @@ impl EncounterEnv {
         self.steps = 0;
         self.collision_steps = 0;
         self.radar = RadarState::default();
+        self.encounters.clear();
         self.since_ping = 0.0;
         let here = self.world.centre_of_gravity(0).truncate();
         self.initial_distance = here.distance(self.waypoint).max(WAYPOINT_RADIUS);
@@ -157,6 +161,15 @@ impl EncounterEnv {
             self.since_ping = 0.0;
         }
         radar_step(&self.config.radar, &mut self.radar, &scene, 0, dt);
+        let shaping = &self.config.rewards.colreg;
+        if shaping.weight > 0.0 {
+            let me = &scene.vessels[0];
+            let own = crate::task::OwnMotion {
+                velocity: me.velocity.truncate(),
+                heading: me.heading,
+            };
+            crate::task::update_situations(&own, &self.radar.tracks, shaping, &mut self.encounters);
+        }
     }
 
     /// Writes the own ship's observation into `out` (the layout's length).
@@ -273,6 +286,7 @@ impl EncounterEnv {
                 tracks: &self.radar.tracks,
                 max_speed: self.world.vessels[0].vessel.spec.max_speed,
                 max_steps: self.max_steps as f64,
+                encounters: &self.encounters,
             },
             &self.config.rewards,
         )

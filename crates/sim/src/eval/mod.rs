@@ -64,7 +64,8 @@ impl Default for EvalOptions {
 /// The controller the command line names for the own ship of `suite`, cruising at the
 /// suite's own-ship speed: `autopilot` (no collision avoidance), `velocity_obstacle` or
 /// `sbmpc` (on the radar; `velocity_obstacle:truth`, `sbmpc:truth` on ground truth), or
-/// `policy:PATH`.
+/// `policy:PATH` (a file or `builtin:NAME`; held to the suite's own-ship speed, as the
+/// cases' meeting times assume it).
 pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, SimError> {
     let (speed, radius) = (suite.own_speed, WAYPOINT_RADIUS);
     let sensing = |rest: Option<&str>| match rest {
@@ -93,6 +94,7 @@ pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, S
         ("policy", Some(path)) if !path.is_empty() => Some(ControllerSpec::Policy {
             path: path.into(),
             radius,
+            speed: Some(speed),
         }),
         _ => None,
     };

@@ -140,6 +140,8 @@ pub struct Tally {
     pub success_rate: f64,
     /// Runs with a collision (with a vessel or terrain).
     pub collisions: usize,
+    /// Runs in which the own ship touched terrain.
+    pub terrain_collisions: usize,
     /// Share of runs whose every COLREG verdict passed.
     pub colreg_pass_rate: f64,
     /// Mean score.
@@ -166,6 +168,7 @@ pub fn tally(family: &str, cases: &[&CaseReport]) -> Tally {
             .iter()
             .filter(|c| !c.collided_with.is_empty() || c.terrain_contact)
             .count(),
+        terrain_collisions: cases.iter().filter(|c| c.terrain_contact).count(),
         colreg_pass_rate: cases.iter().filter(|c| c.colreg_passed).count() as f64 / n,
         mean_score: cases.iter().map(|c| c.score).sum::<f64>() / n,
         median_min_separation: median,
@@ -238,14 +241,15 @@ impl SuiteReport {
         if self.interrupted {
             out.push_str("**Interrupted**: the runs not begun before the stop are left out.\n\n");
         }
-        out.push_str("| family | runs | success | collisions | COLREG passed | mean score | median min. separation (m) |\n|---|---|---|---|---|---|---|\n");
+        out.push_str("| family | runs | success | collisions (terrain) | COLREG passed | mean score | median min. separation (m) |\n|---|---|---|---|---|---|---|\n");
         for t in &self.tallies {
             out.push_str(&format!(
-                "| {} | {} | {:.0} % | {} | {:.0} % | {:.2} | {:.1} |\n",
+                "| {} | {} | {:.0} % | {} ({}) | {:.0} % | {:.2} | {:.1} |\n",
                 t.family,
                 t.runs,
                 100.0 * t.success_rate,
                 t.collisions,
+                t.terrain_collisions,
                 100.0 * t.colreg_pass_rate,
                 t.mean_score,
                 t.median_min_separation

@@ -1,6 +1,7 @@
 //! The 32-agent training scene of section 3.A.ii: a grid of enclosed training areas, each
 //! with an island and its agents, on one ocean, stepped as a batch.
 
+pub mod encounters;
 mod picture;
 pub mod recording;
 mod scene;

@@ -14,11 +14,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
+use super::encounters;
 use super::spec::{Autoreset, TrainingSpec};
 use crate::error::SimError;
 use crate::task::{
-    EpisodeStatus, ObservationInput, ObservationLayout, Outcome, RewardInput, RewardTerms, observe,
-    outcome, step_reward, terminal_reward,
+    EncounterMemory, EpisodeStatus, ObservationInput, ObservationLayout, Outcome, OwnMotion,
+    RewardInput, RewardTerms, observe, outcome, step_reward, terminal_reward, update_situations,
 };
 use crate::terrain::IslandSpec;
 use crate::world::{
@@ -55,6 +56,9 @@ pub struct Agent {
     pub detector_rng: ChaCha8Rng,
     /// Scratch: the vessels in view.
     visible: Vec<VisibleVessel>,
+    /// The encounters under way for the COLREG shaping (see
+    /// [`crate::task::update_situations`]; empty unless the shaping is enabled).
+    pub encounters: Vec<EncounterMemory>,
     /// Sum of the rewards of this episode.
     pub episode_return: f64,
     /// How its last episode ended ([`Outcome::Running`] before the first end).
@@ -79,6 +83,8 @@ pub struct AgentStats {
     pub truncations: u64,
     /// Physics steps in collision, over all episodes.
     pub collision_steps: u64,
+    /// Episodes begun with a waypoint that meets an area-mate (`encounters`).
+    pub encounters: u64,
     /// Sum over finished episodes of their length over T_max.
     pub length_ratio_sum: f64,
     /// Sum over finished episodes of their returns.
@@ -343,6 +349,7 @@ fn spawn_agents(
             detections: Vec::new(),
             detector_rng,
             visible: Vec::new(),
+            encounters: Vec::new(),
             area,
             rng,
             waypoint: start,
@@ -441,18 +448,35 @@ impl TrainingScene {
     }
 
     /// Draws agent `i` a new waypoint in open water of its area, at least
-    /// `min_waypoint_distance` from the vessel, and starts its episode.
+    /// `min_waypoint_distance` from the vessel — with chance `encounters` one that meets an
+    /// area-mate ([`Self::encounter_waypoint`]) — and starts its episode.
     fn new_waypoint(&mut self, i: usize) {
         let here = self.world.centre_of_gravity(i).truncate();
         let spec = &self.model.spec;
+        let meet = if spec.encounters > 0.0 {
+            let (draw, first) = {
+                let rng = &mut self.agents[i].rng;
+                (rng.random::<f64>(), rng.random::<u64>())
+            };
+            (draw < spec.encounters)
+                .then(|| self.encounter_waypoint(i, here, first as usize))
+                .flatten()
+        } else {
+            None
+        };
         let agent = &mut self.agents[i];
+        agent.stats.encounters += u64::from(meet.is_some());
         let mut candidate = here;
-        for _ in 0..SPAWN_TRIES {
-            candidate = random_point(&mut agent.rng, agent.area, spec);
-            if self.world.ground(candidate.x, candidate.y) < -2.0
-                && candidate.distance(here) >= spec.min_waypoint_distance
-            {
-                break;
+        if let Some(w) = meet {
+            candidate = w;
+        } else {
+            for _ in 0..SPAWN_TRIES {
+                candidate = random_point(&mut agent.rng, agent.area, spec);
+                if self.world.ground(candidate.x, candidate.y) < -2.0
+                    && candidate.distance(here) >= spec.min_waypoint_distance
+                {
+                    break;
+                }
             }
         }
         agent.previous_waypoint = agent.waypoint;
@@ -461,6 +485,73 @@ impl TrainingScene {
         agent.steps = 0;
         agent.collision_steps = 0;
         agent.episode_return = 0.0;
+    }
+
+    /// A waypoint for agent `i` at `here` whose way meets an area-mate's at the moment both
+    /// get there ([`encounters::meeting_point`]), the mates tried in turn from the
+    /// `first`-th (mod their number): the mate must be under way (over 1 m/s) with at
+    /// least `encounter_run` m plus the waypoint radius still to go; the meeting point in
+    /// open water; the waypoint on past it ([`encounters::OVERSHOOTS`]) in open water of
+    /// the area, `spawn_margin` from its walls and `min_waypoint_distance` from `here`.
+    fn encounter_waypoint(&self, i: usize, here: DVec2, first: usize) -> Option<DVec2> {
+        let spec = &self.model.spec;
+        let area = self.agents[i].area;
+        let mates: Vec<usize> = (0..self.len())
+            .filter(|&j| j != i && self.agents[j].area == area && !self.agents[j].pending_reset)
+            .collect();
+        let open = |p: DVec2| self.world.ground(p.x, p.y) < -2.0;
+        let o = area_origin(area, spec.grid, spec.area_size) + DVec2::splat(spec.spawn_margin);
+        let inside = |p: DVec2| {
+            let q = p - o;
+            let span = spec.area_size - 2.0 * spec.spawn_margin;
+            (0.0..=span).contains(&q.x) && (0.0..=span).contains(&q.y)
+        };
+        let me = self.world.body_state(i);
+        let forward = (me.orientation * DVec3::X).truncate();
+        let own_speed = me.linear_velocity.truncate().dot(forward).max(0.0);
+        (0..mates.len()).find_map(|k| {
+            let j = mates[(first + k) % mates.len()];
+            let mate = self.world.centre_of_gravity(j).truncate();
+            let to_go = self.agents[j].waypoint - mate;
+            // Its speed now, or the speed it has made good toward its waypoint over its
+            // episode if more (it may be slow now, just out of a turn).
+            let elapsed = self.agents[j].steps as f64 * spec.dt;
+            let made_good = if elapsed > 2.0 {
+                (self.agents[j].initial_distance - to_go.length()) / elapsed
+            } else {
+                0.0
+            };
+            let now = self.world.body_state(j).linear_velocity.truncate().length();
+            let speed = now.max(made_good);
+            if speed < 1.0 {
+                return None;
+            }
+            let course = to_go.normalize_or_zero();
+            let max_run = to_go.length() - spec.waypoint_radius;
+            // The lag depends on the turn toward the meeting point: two passes, the first
+            // turning toward where the mate is now.
+            let mut m = mate;
+            for _ in 0..2 {
+                let turn = forward.angle_to(m - here);
+                let lag = encounters::lag_distance(own_speed, speed, turn);
+                m = encounters::meeting_point(
+                    here,
+                    mate,
+                    course,
+                    lag,
+                    spec.encounter_run,
+                    max_run,
+                )?;
+            }
+            if !open(m) {
+                return None;
+            }
+            let way = (m - here).normalize_or_zero();
+            encounters::OVERSHOOTS
+                .iter()
+                .map(|&d| m + way * d)
+                .find(|&w| inside(w) && open(w) && w.distance(here) >= spec.min_waypoint_distance)
+        })
     }
 
     /// Runs the sensors of every agent over `dt` seconds (the sonar when its ping is due,
@@ -476,6 +567,9 @@ impl TrainingScene {
             &self.model.spec.detector,
             &self.model.spec.weather,
         );
+        let shaping = &self.model.spec.rewards.colreg;
+        let areas: Vec<usize> = self.agents.iter().map(|a| a.area).collect();
+        let other_areas = self.model.spec.sensors_see_other_areas;
         let agents = &mut self.agents;
         // The sea's next synthesis, due at the start of the next step whatever the sensors
         // see, fills the gaps the agents' uneven sensing leaves.
@@ -514,6 +608,22 @@ impl TrainingScene {
                             &mut agent.radar,
                         );
                     }
+                    if !other_areas {
+                        agent.radar.tracks.retain(|t| areas[t.target] == agent.area);
+                    }
+                    if shaping.weight > 0.0 {
+                        let me = &scene.vessels[i];
+                        let own = OwnMotion {
+                            velocity: me.velocity.truncate(),
+                            heading: me.heading,
+                        };
+                        update_situations(
+                            &own,
+                            &agent.radar.tracks,
+                            shaping,
+                            &mut agent.encounters,
+                        );
+                    }
                 })
             },
         );
@@ -541,6 +651,7 @@ impl TrainingScene {
                 tracks: &agent.radar.tracks,
                 max_speed: self.model.max_speed,
                 max_steps: self.model.max_steps as f64,
+                encounters: &agent.encounters,
             },
             &self.model.spec.rewards,
         )
@@ -749,6 +860,7 @@ impl TrainingScene {
                 let z = self.model.rest_z;
                 self.world.place_vessel(i, p.x, p.y, z, heading, 0.0);
                 self.agents[i].radar.tracks.clear();
+                self.agents[i].encounters.clear();
                 placed_any = true;
             }
             self.new_waypoint(i);

@@ -67,6 +67,15 @@ pub struct TrainingSpec {
     pub waypoint_radius: f64,
     /// Least distance of a new waypoint from the vessel, m. Default 60.
     pub min_waypoint_distance: f64,
+    /// Chance that a new episode's waypoint is drawn to meet an area-mate on its way to
+    /// its own (see [`super::encounters`]); when no mate's way allows a meeting the
+    /// waypoint is random. Default 0: the paper's random waypoints; allowed [0, 1].
+    pub encounters: f64,
+    /// Least run of both vessels to such a meeting point, m. Default 100: at 5 m/s each,
+    /// 20 s, with the vessels 200 m apart head-on when the episode starts — the range at
+    /// which the COLREG benchmark counts give-way action as early. Allowed
+    /// [10, area_size].
+    pub encounter_run: f64,
     /// An episode ends after more than this many physics steps in collision, T_Col.
     /// Default 1500 (about 30 s).
     pub collision_steps: u64,
@@ -77,6 +86,12 @@ pub struct TrainingSpec {
     /// reports terrain, and the enclosures are a training device, not part of the sea an
     /// agent is meant to learn (the vessels still collide with them, and pay r_Col).
     pub sensors_see_walls: bool,
+    /// Whether the radar and camera report vessels of other areas. Default false: each
+    /// area is an environment of its own (the walls between them are a training device),
+    /// and a vessel beyond the wall, which can never be met, would take the track slots
+    /// of the observation (with 500 m areas and a 500 m radar, most of them) and the
+    /// COLREG shaping's attention from the area-mate that can.
+    pub sensors_see_other_areas: bool,
     /// The sonar.
     pub sonar: SonarSpec,
     /// The radar.
@@ -118,9 +133,12 @@ impl Default for TrainingSpec {
             spawn_margin: 40.0,
             waypoint_radius: 15.0,
             min_waypoint_distance: 60.0,
+            encounters: 0.0,
+            encounter_run: 100.0,
             collision_steps: 1500,
             max_steps: None,
             sensors_see_walls: false,
+            sensors_see_other_areas: false,
             sonar: SonarSpec {
                 // One ping per decision (every 0.1 s at the defaults), as the observations
                 // are read.
@@ -205,6 +223,8 @@ impl TrainingSpec {
                 0.0,
                 0.5 * self.area_size,
             ),
+            ("encounters", self.encounters, 0.0, 1.0),
+            ("encounter_run", self.encounter_run, 10.0, self.area_size),
         ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
                 return bad(f, v.to_string(), &format!("a finite value in [{lo}, {hi}]"));

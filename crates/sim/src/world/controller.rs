@@ -83,14 +83,19 @@ pub enum ControllerSpec {
         params: aeolus_colav::sbmpc::SbmpcParams,
     },
     /// A trained policy (`python -m aeolus.train` exports it) acting on the paper's
-    /// observation (eq. 42) of this vessel's sonar, radar and next waypoint, every
-    /// decision period (5 steps).
+    /// observation (eq. 42) of this vessel's sonar, radar and next waypoint, with the
+    /// sensors and decision period it was trained with (its file records them).
     Policy {
-        /// The exported policy (safetensors, `aeolus-mlp-v1`), relative to the scenario.
+        /// The exported policy (safetensors, `aeolus-mlp-v1`), relative to the scenario,
+        /// or a shipped one: `builtin:colav`.
         path: PathBuf,
         /// A waypoint counts as reached within this distance, m. Default 15.
         #[serde(default = "default_radius")]
         radius: f64,
+        /// A cruise speed, m/s: the policy's thrust is capped to what holds the vessel at
+        /// it (it may still slow down). Default: none, the policy's own speed.
+        #[serde(default)]
+        speed: Option<f64>,
     },
 }
 

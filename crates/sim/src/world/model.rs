@@ -133,12 +133,14 @@ pub enum PilotModel {
         /// Waypoint switching radius, m.
         radius: f64,
     },
-    /// A trained policy on the vessel's own sensors.
+    /// A trained policy on the sensors it was trained with.
     Policy {
         /// The loaded policy.
         policy: Arc<Policy>,
         /// Waypoint switching radius, m.
         radius: f64,
+        /// Cruise speed it is held to, m/s (none: its own).
+        speed: Option<f64>,
     },
 }
 
@@ -701,17 +703,20 @@ fn compile_pilot(
             }
             PilotModel::Autopilot { speed, radius }
         }
-        ControllerSpec::Policy { path, radius } => {
-            compile_policy(&path, radius, key, vessel, base)?
-        }
+        ControllerSpec::Policy {
+            path,
+            radius,
+            speed,
+        } => compile_policy(&path, radius, speed, key, vessel, base)?,
     })
 }
 
-/// A policy controller: its radius checked, its file (relative to `base`) loaded and
-/// checked against the vessel's sensors.
+/// A policy controller: its radius and speed checked, its policy (a `builtin:NAME` or a
+/// file relative to `base`) loaded.
 fn compile_policy(
     path: &Path,
     radius: f64,
+    speed: Option<f64>,
     key: &str,
     vessel: &Vessel,
     base: &Path,
@@ -722,19 +727,27 @@ fn compile_policy(
             format!("{radius} m: allowed > 0 m"),
         ));
     }
-    let file = if path.is_absolute() {
-        path.to_path_buf()
-    } else {
-        base.join(path)
-    };
+    if let Some(v) = speed {
+        if !(v.is_finite() && v > 0.0 && v <= vessel.spec.max_speed) {
+            return Err(SimError::invalid(
+                format!("{key}.speed"),
+                format!(
+                    "{v} m/s: allowed (0, {}] m/s, the vessel's top speed",
+                    vessel.spec.max_speed
+                ),
+            ));
+        }
+    }
     let key = format!("{key}.path");
-    let policy = Policy::load(&file).map_err(|source| SimError::Policy {
-        key: key.clone(),
-        source,
-    })?;
+    let policy =
+        Policy::open(&path.to_string_lossy(), base).map_err(|source| SimError::Policy {
+            key: key.clone(),
+            source,
+        })?;
     PolicyPilot::check(&policy, vessel).map_err(|source| SimError::Policy { key, source })?;
     Ok(PilotModel::Policy {
         policy: Arc::new(policy),
         radius,
+        speed,
     })
 }

@@ -60,11 +60,16 @@ impl Pilots {
                         *radius,
                         *speed,
                     ))),
-                    PilotModel::Policy { policy, radius } => Some(Box::new(PolicyPilot::new(
+                    PilotModel::Policy {
+                        policy,
+                        radius,
+                        speed,
+                    } => Some(Box::new(PolicyPilot::new(
                         policy.clone(),
                         v.waypoints.clone(),
                         *radius,
                         v.vessel.spec.max_speed,
+                        *speed,
                     ))),
                 }
             })

@@ -4,15 +4,12 @@
 use std::sync::Arc;
 
 use aeolus_hull::{Action, Vessel};
-use aeolus_sensors::{RadarSpec, RadarState, SonarReturn, SonarSpec, radar_step, sonar_scan};
+use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
 use super::controller::{Controller, ControllerInput, Perception};
 use crate::policy::{Policy, PolicyError};
-use crate::task::{ObservationInput, ObservationLayout, ObservationSpec, observe};
-
-/// Physics steps per decision, as in the training scene's default.
-pub const DECISION_PERIOD: u64 = 5;
+use crate::task::{ObservationInput, observe};
 
 /// A policy pilot: the sensors and waypoint progress of one vessel, and the action the
 /// policy chose at the last decision.
@@ -24,9 +21,7 @@ pub struct PolicyPilot {
     radius: f64,
     leg_start: f64,
     max_speed: f64,
-    sonar_spec: SonarSpec,
-    radar_spec: RadarSpec,
-    observation: ObservationSpec,
+    cruise: Option<f64>,
     sonar: Vec<SonarReturn>,
     radar: RadarState,
     obs: Vec<f32>,
@@ -35,31 +30,35 @@ pub struct PolicyPilot {
 }
 
 impl PolicyPilot {
-    /// Whether `policy` can steer `vessel`: it must take the observation the default
-    /// sensors give.
+    /// Whether `policy` can steer `vessel`: it must take the observation of the sensors it
+    /// was trained with ([`Policy::sensors`], the defaults for a file that does not say).
     pub fn check(policy: &Policy, _vessel: &Vessel) -> Result<(), PolicyError> {
-        let len =
-            ObservationLayout::new(SonarSpec::default().rays, &ObservationSpec::default()).len;
+        let len = policy.sensors.layout().len;
         if policy.observation_length() == len {
             Ok(())
         } else {
             Err(PolicyError::Invalid {
                 path: policy.name.clone(),
                 reason: format!(
-                    "it takes {} observations; the default sensors give {len}",
+                    "it takes {} observations; the sensors it was trained with give {len}",
                     policy.observation_length()
                 ),
             })
         }
     }
 
-    /// A pilot for `policy` (checked with [`PolicyPilot::check`]) along `waypoints`
-    /// (switching within `radius` m) of a vessel of top speed `max_speed` (m/s), with the
-    /// default sensors and observation.
-    pub fn new(policy: Arc<Policy>, waypoints: Vec<[f64; 2]>, radius: f64, max_speed: f64) -> Self {
-        let sonar_spec = SonarSpec::default();
-        let observation = ObservationSpec::default();
-        let len = ObservationLayout::new(sonar_spec.rays, &observation).len;
+    /// A pilot for `policy` along `waypoints` (switching within `radius` m) of a vessel of
+    /// top speed `max_speed` (m/s), observing through the policy's own sensors; with
+    /// `cruise` (m/s), its thrust is held to what keeps the vessel at that speed or under
+    /// ([`speed_cap`]).
+    pub fn new(
+        policy: Arc<Policy>,
+        waypoints: Vec<[f64; 2]>,
+        radius: f64,
+        max_speed: f64,
+        cruise: Option<f64>,
+    ) -> Self {
+        let len = policy.sensors.layout().len;
         Self {
             policy,
             waypoints,
@@ -67,9 +66,7 @@ impl PolicyPilot {
             radius,
             leg_start: f64::NAN,
             max_speed,
-            sonar_spec,
-            radar_spec: RadarSpec::default(),
-            observation,
+            cruise,
             sonar: Vec::new(),
             radar: RadarState::default(),
             obs: vec![0.0; len],
@@ -79,9 +76,23 @@ impl PolicyPilot {
     }
 }
 
+/// The most thrust that holds a vessel at `speed` m/s to `cruise`: a proportional loop
+/// around the helm's 0.3 bias (see [`super::controller::Helm`]), which settles a few
+/// tenths of a m/s above the cruise speed. A cap, not a command: the policy may always
+/// slow down or go astern.
+pub fn speed_cap(cruise: f64, speed: f64) -> f64 {
+    (0.3 + 0.5 * (cruise - speed)).clamp(-1.0, 1.0)
+}
+
 impl Controller for PolicyPilot {
-    fn act(&mut self, _: &ControllerInput) -> Action {
-        self.action
+    fn act(&mut self, input: &ControllerInput) -> Action {
+        match self.cruise {
+            Some(cruise) if self.next < self.waypoints.len() => {
+                let thrust = self.action.thrust().min(speed_cap(cruise, input.speed));
+                Action::new(thrust, self.action.yaw()).unwrap_or_default()
+            }
+            _ => self.action,
+        }
     }
 
     fn waypoints_reached(&self) -> usize {
@@ -93,7 +104,8 @@ impl Controller for PolicyPilot {
     }
 
     fn perceive(&mut self, p: &Perception<'_>) {
-        let decide = self.steps % DECISION_PERIOD == 0;
+        let sensors = &self.policy.sensors;
+        let decide = self.steps % sensors.decision_period as u64 == 0;
         self.steps += 1;
         if !decide {
             return;
@@ -115,18 +127,18 @@ impl Controller for PolicyPilot {
         }
         let me = &p.scene.vessels[p.ego];
         sonar_scan(
-            &self.sonar_spec,
+            &sensors.sonar,
             p.scene,
             me.position,
             me.heading,
             &mut self.sonar,
         );
         radar_step(
-            &self.radar_spec,
+            &sensors.radar,
             &mut self.radar,
             p.scene,
             p.ego,
-            p.dt * DECISION_PERIOD as f64,
+            p.dt * sensors.decision_period as f64,
         );
         observe(
             &ObservationInput {
@@ -139,7 +151,7 @@ impl Controller for PolicyPilot {
                 tracks: &self.radar.tracks,
                 max_speed: self.max_speed,
             },
-            &self.observation,
+            &sensors.observation,
             &mut self.obs,
         );
         let [thrust, yaw] = self.policy.act(&self.obs);

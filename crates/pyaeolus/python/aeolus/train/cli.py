@@ -59,6 +59,12 @@ def parser(suppress_defaults: bool = False) -> argparse.ArgumentParser:
     p.add_argument("--value-clip", type=float, default=d.value_clip, help="clip of the value update")
     p.add_argument("--no-normalize", action="store_true", help="do not normalise observations")
     p.add_argument("--seed", type=int, default=d.seed, help="seed of the scene and of torch")
+    p.add_argument(
+        "--init",
+        default=d.init,
+        help="start from this policy (fine-tuning): a checkpoint.pt, a policy.safetensors or a "
+        "built-in name (builtin:colav); its network replaces --hidden",
+    )
     p.add_argument("--checkpoint-every", type=int, default=d.checkpoint_every, help="updates between checkpoints")
     p.add_argument(
         "--checkpoint-minutes", type=float, default=d.checkpoint_minutes, help="wall-clock minutes between checkpoints"
@@ -123,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         value_clip=a.value_clip,
         normalize_observations=not a.no_normalize,
         seed=a.seed,
+        init=a.init,
         checkpoint_every=a.checkpoint_every,
         checkpoint_minutes=a.checkpoint_minutes,
         threads=a.threads,

@@ -17,10 +17,20 @@ from .model import OBS_CLIP, ActorCritic, RunningMeanStd
 __all__ = ["export_policy", "load_policy"]
 
 
-def export_policy(model: ActorCritic, obs_rms: RunningMeanStd, path: str | os.PathLike[str]) -> None:
+def export_policy(
+    model: ActorCritic,
+    obs_rms: RunningMeanStd,
+    path: str | os.PathLike[str],
+    scene: str | None = None,
+    ppo: str | None = None,
+) -> None:
     """Writes `layer.{k}.weight` / `layer.{k}.bias` for every linear layer of the actor (in
-    order; SiLU between them), `obs_mean` and `obs_var` (float32), with metadata
-    `format = aeolus-mlp-v1`, `activation = silu`, `layout_version`, `obs_clip`."""
+    order; SiLU between them), `obs_mean`, `obs_var` and the policy's `log_std` (float32;
+    the last for fine-tuning, the deterministic controller ignores it), with metadata
+    `format = aeolus-mlp-v1`, `activation = silu`, `layout_version`, `obs_clip` and, when
+    given, `scene` (the training scene's configuration as JSON, whose sonar, radar,
+    observation and decision period the native policy controller adopts) and `ppo` (the
+    hyperparameters as JSON)."""
     tensors: dict[str, torch.Tensor] = {}
     linear = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
     for k, layer in enumerate(linear):
@@ -28,6 +38,7 @@ def export_policy(model: ActorCritic, obs_rms: RunningMeanStd, path: str | os.Pa
         tensors[f"layer.{k}.bias"] = layer.bias.detach().float().contiguous()
     tensors["obs_mean"] = torch.tensor(obs_rms.mean, dtype=torch.float32)
     tensors["obs_var"] = torch.tensor(obs_rms.var, dtype=torch.float32)
+    tensors["log_std"] = model.log_std.detach().float().contiguous()
     metadata = {
         "format": "aeolus-mlp-v1",
         "activation": "silu",
@@ -35,11 +46,16 @@ def export_policy(model: ActorCritic, obs_rms: RunningMeanStd, path: str | os.Pa
         "layout_version": str(LAYOUT_VERSION),
         "obs_clip": repr(OBS_CLIP),
     }
+    if scene is not None:
+        metadata["scene"] = scene
+    if ppo is not None:
+        metadata["ppo"] = ppo
     save_file(tensors, os.fspath(path), metadata=metadata)
 
 
 def load_policy(path: str | os.PathLike[str]) -> tuple[ActorCritic, RunningMeanStd]:
-    """The actor (critic untrained) and normalisation of an exported policy."""
+    """The actor (critic untrained), its log-std when the file has one, and the
+    normalisation of an exported policy."""
     tensors = load_file(os.fspath(path))
     with safe_open(os.fspath(path), framework="pt") as f:
         meta = f.metadata()
@@ -52,6 +68,8 @@ def load_policy(path: str | os.PathLike[str]) -> tuple[ActorCritic, RunningMeanS
         for k, layer in enumerate(linear):
             layer.weight.copy_(tensors[f"layer.{k}.weight"])
             layer.bias.copy_(tensors[f"layer.{k}.bias"])
+        if "log_std" in tensors:
+            model.log_std.copy_(tensors["log_std"])
     rms = RunningMeanStd(weights[0].shape[1])
     rms.mean = tensors["obs_mean"].double().numpy()
     rms.var = tensors["obs_var"].double().numpy()

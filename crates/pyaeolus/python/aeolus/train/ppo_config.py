@@ -36,6 +36,21 @@ class PPOConfig:
     max_grad_norm: float = 0.5
     normalize_observations: bool = True
     seed: int = 0
+    traffic: int = 0
+    """Agents of each area that are traffic, not learners: the last this many of every
+    area steer for their waypoints at `traffic_thrust` and avoid nobody (they meet the
+    learners through the scene's `encounters`, as the benchmark's targets hold their
+    course); their decisions are not trained on nor counted. 0: every agent learns
+    (self-play)."""
+    traffic_thrust: float = 0.1
+    """Thrust of the traffic's helm: 0.1 holds the motorboat at about 5.4 m/s (the helm's
+    speed loop settles there when commanded 5 m/s), the benchmark's target speed."""
+    init: str | None = None
+    """Start from this policy (fine-tuning): a trainer's `checkpoint.pt` (actor, critic,
+    log-std and normalisation), an exported `policy.safetensors` (actor, log-std and
+    normalisation; the critic starts afresh) or a built-in name (`builtin:colav`). The
+    optimiser, counts and logs start afresh; its hidden sizes replace `hidden`. A path
+    is relative to the working directory. None: a fresh network."""
     checkpoint_every: int = 10
     """Updates between checkpoints (and policy exports)."""
     checkpoint_minutes: float = 5.0

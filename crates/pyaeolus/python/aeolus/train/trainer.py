@@ -4,6 +4,7 @@ objective for some epochs of minibatches, log, checkpoint, export."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import sys
 import time
@@ -14,7 +15,7 @@ import numpy as np
 import torch
 
 from ..vector import VecEnv
-from .export import export_policy
+from .export import export_policy, load_policy
 from .losses import gae, ppo_losses
 from .model import ActorCritic, RunningMeanStd
 from .ppo_config import PPOConfig
@@ -94,12 +95,34 @@ def _features(obs: np.ndarray, rms: RunningMeanStd, config: PPOConfig, update: b
     return rms.normalise(obs)
 
 
-def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None):
-    """Runs the current policy for `steps` decisions from `obs` (moving `bar`); returns
-    the buffer and the observations after it."""
-    buf = _Rollout.empty(steps, env.num_envs, obs.shape[1])
+def traffic_mask(agents_per_area: int, agents: int, traffic: int) -> np.ndarray:
+    """Which agents are traffic (`PPOConfig.traffic`): the last `traffic` of each area's
+    `agents_per_area` (agents are numbered area by area)."""
+    if not 0 <= traffic < agents_per_area:
+        from .._aeolus import ConfigError
+
+        error = ConfigError(f"traffic = {traffic}: allowed 0 to {agents_per_area - 1} (agents_per_area − 1)")
+        error.key = "traffic"
+        raise error
+    return np.arange(agents) % agents_per_area >= agents_per_area - traffic
+
+
+def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
+    """The traffic's helm: steer for the waypoint (yaw ∝ the heading error β, the
+    observation's index 1) at `traffic_thrust`, avoiding nobody."""
+    yaw = np.clip(4.0 * obs[:, 1], -1.0, 1.0)
+    return np.stack([np.full(len(obs), config.traffic_thrust), yaw], axis=1)
+
+
+def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None):
+    """Runs the current policy for `steps` decisions from `obs` (moving `bar`), the agents
+    of the mask `traffic` on `traffic_actions` and left out of the buffer; returns the
+    buffer and the observations after it."""
+    learn = np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic
+    buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1])
+    actions = np.zeros((env.num_envs, 2))
     for t in range(steps):
-        x = _features(obs, rms, config, update=True)
+        x = _features(obs[learn], rms, config, update=True)
         with torch.no_grad():
             xt = torch.from_numpy(x)
             dist = model.distribution(xt)
@@ -107,23 +130,27 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
             logp = dist.log_prob(action).sum(-1)
             value = model.value(xt)
         act = action.numpy()
-        next_obs, reward, term, trunc, info = env.step(np.clip(act, -1.0, 1.0))
+        actions[learn] = np.clip(act, -1.0, 1.0)
+        if traffic is not None:
+            actions[traffic] = traffic_actions(obs[traffic], config)
+        next_obs, reward, term, trunc, info = env.step(actions)
+        reward, term, trunc = reward[learn], term[learn], trunc[learn]
         buf.obs[t], buf.act[t], buf.logp[t], buf.val[t] = x, act, logp.numpy(), value.numpy()
         buf.rew[t] = reward
         done = term | trunc
         buf.done[t] = done
         # Truncated episodes bootstrap from their final observation's value.
         if trunc.any():
-            fx = _features(info["final_obs"], rms, config, update=False)
+            fx = _features(info["final_obs"][learn], rms, config, update=False)
             with torch.no_grad():
                 fv = model.value(torch.from_numpy(fx.astype(np.float32))).numpy()
             buf.final[t] = np.where(trunc & ~term, fv, 0.0)
-        for name in ("r_n", "r_s", "r_d", "r_x", "r_col"):
-            buf.term_sums[name] = buf.term_sums.get(name, 0.0) + float(info[name].mean())
-        episodes.add(reward, done, info["outcome"], buf)
+        for name in ("r_n", "r_s", "r_d", "r_x", "r_c", "r_col"):
+            buf.term_sums[name] = buf.term_sums.get(name, 0.0) + float(info[name][learn].mean())
+        episodes.add(reward, done, info["outcome"][learn], buf)
         obs = next_obs
         if bar is not None:
-            bar.update(env.num_envs)
+            bar.update(int(learn.sum()))
     return buf, obs
 
 
@@ -244,8 +271,38 @@ def _open_run(out: str | None, resume: bool, model, optimiser, rms):
     return writer, steps, updates
 
 
-def _save(out: str, model, optimiser, rms, steps_done: int, update: int, config: PPOConfig) -> None:
-    """The checkpoint (everything `--resume` needs) and the exported policy."""
+def _initial(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
+    """The network and normalisation to start from: `config.init`'s (see `PPOConfig.init`),
+    or fresh ones of `config.hidden`. A policy for another observation length is a
+    `ConfigError` naming `init`."""
+    if config.init is None:
+        return ActorCritic(obs_size, 2, config.hidden), RunningMeanStd(obs_size)
+    from .._aeolus import ConfigError
+    from ..policy import policy_file
+
+    path = policy_file(config.init)
+    if path.endswith(".pt"):
+        state = torch.load(path, weights_only=False)
+        hidden = list(state["config"]["hidden"])
+        model = ActorCritic(int(state["model"]["actor.0.weight"].shape[1]), 2, hidden)
+        model.load_state_dict(state["model"])
+        rms = RunningMeanStd(int(state["model"]["actor.0.weight"].shape[1]))
+        rms.load_state_dict(state["rms"])
+    else:
+        model, rms = load_policy(path)
+    inputs = len(rms.mean)
+    if inputs != obs_size:
+        error = ConfigError(f"init `{config.init}` takes {inputs} observations; this scene gives {obs_size}")
+        error.key = "init"
+        raise error
+    return model, rms
+
+
+def _save(
+    out: str, model, optimiser, rms, steps_done: int, update: int, config: PPOConfig, scene: str | None = None
+) -> None:
+    """The checkpoint (everything `--resume` needs) and the exported policy, with the
+    scene's configuration `scene` (JSON) and the hyperparameters in its metadata."""
     torch.save(
         {
             "model": model.state_dict(),
@@ -258,7 +315,7 @@ def _save(out: str, model, optimiser, rms, steps_done: int, update: int, config:
         os.path.join(out, "checkpoint.pt"),
     )
     policy = os.path.join(out, "policy.safetensors")
-    export_policy(model, rms, policy)
+    export_policy(model, rms, policy, scene=scene, ppo=json.dumps(dataclasses.asdict(config)))
     # safetensors writes through a private temporary file (mode 0600): give the policy the
     # permissions of any file the user creates.
     umask = os.umask(0)
@@ -281,13 +338,17 @@ def train(
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()
     collect_threads = config.collect_threads or update_threads
-    n = env.num_envs
+    scene_config = json.loads(env.scene.config_json())
+    traffic = traffic_mask(scene_config["agents_per_area"], env.num_envs, config.traffic) if config.traffic else None
+    n = env.num_envs - (0 if traffic is None else int(traffic.sum()))
     shape = env.single_observation_space.shape
     assert shape is not None
     obs_size = shape[0]
-    model = ActorCritic(obs_size, 2, config.hidden)
+    model, rms = _initial(config, obs_size)
+    if config.init is not None:
+        config = dataclasses.replace(config, hidden=list(model.hidden))
     optimiser = torch.optim.Adam(model.parameters(), lr=config.learning_rate, eps=1e-5)
-    rms = RunningMeanStd(obs_size)
+    scene = env.scene.config_json()
     writer, steps_done, update = _open_run(out, resume, model, optimiser, rms)
     rollout = max(1, config.buffer_size // n)
     obs, _ = env.reset(seed=config.seed + update)
@@ -301,9 +362,10 @@ def train(
             # The last buffer is cut to what is left (in whole steps of every agent).
             steps = min(rollout, -(-(config.total_steps - steps_done) // n))
             torch.set_num_threads(collect_threads)
-            buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar)
+            buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic)
             torch.set_num_threads(update_threads)
-            val, adv, ret = _advantages(buf, model, rms, config, obs)
+            learners = obs if traffic is None else obs[~traffic]
+            val, adv, ret = _advantages(buf, model, rms, config, learners)
             stats = _optimise(model, optimiser, buf, val, adv, ret, config)
             total = steps * n
             steps_done += total
@@ -319,13 +381,13 @@ def train(
                 bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
             due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
             if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
-                _save(out, model, optimiser, rms, steps_done, update, config)
+                _save(out, model, optimiser, rms, steps_done, update, config, scene)
                 last_save = time.perf_counter()
     except KeyboardInterrupt:
         # Ctrl-C: the updates done so far are kept (the buffer being collected is not).
         interrupted = True
         if out:
-            _save(out, model, optimiser, rms, steps_done, update, config)
+            _save(out, model, optimiser, rms, steps_done, update, config, scene)
             print(f"\ninterrupted: checkpoint of {steps_done} decisions in {out} (--resume goes on)", file=sys.stderr)
     finally:
         torch.set_num_threads(update_threads)

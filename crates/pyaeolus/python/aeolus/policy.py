@@ -1,0 +1,71 @@
+"""Trained policies from Python: `load_policy("builtin:colav")` (the shipped one) or
+`load_policy("runs/colav/policy.safetensors")` (one of yours), run by the native MLP.
+
+The loaded policy is a callable from one observation (or a batch) of the layout it was
+trained on to its deterministic action (thrust, yaw) in [-1, 1]; `aeolus.eval.evaluate`
+runs it natively, cases in parallel, with the sensors it was trained with.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ._aeolus import Policy, builtin_policies, builtin_policy
+
+__all__ = ["LoadedPolicy", "builtin_policies", "load_policy", "policy_file"]
+
+BUILTIN = "builtin:"
+
+
+class LoadedPolicy:
+    """An exported policy (`aeolus-mlp-v1`): call it on observations for actions."""
+
+    def __init__(self, source: str | os.PathLike[str]) -> None:
+        self.source = os.fspath(source)
+        """The built-in name or the file it was loaded from."""
+        self.native = Policy(self.source)
+        self.observation_length: int = self.native.observation_length
+
+    @property
+    def scene(self) -> dict[str, Any] | None:
+        """The training scene's configuration the file records (its sensors, rewards,
+        encounters...), or None for a file written before it was recorded."""
+        text = self.native.scene_json
+        return None if text is None else json.loads(text)
+
+    def __call__(self, observations: npt.ArrayLike) -> np.ndarray:
+        """The action (2,) for one observation, or the actions (n, 2) for n."""
+        obs = np.asarray(observations, dtype=np.float32)
+        if obs.ndim == 1:
+            return self.native.act(obs[None, :])[0]
+        return self.native.act(obs)
+
+    def __repr__(self) -> str:
+        return f"LoadedPolicy({self.source!r})"
+
+
+def load_policy(source: str | os.PathLike[str]) -> LoadedPolicy:
+    """The policy `source` names: `builtin:NAME` (see `builtin_policies()`) or the path of
+    an exported `policy.safetensors`. Raises `aeolus.AssetError` for a missing or broken
+    file or an unknown name."""
+    return LoadedPolicy(source)
+
+
+def policy_file(source: str | os.PathLike[str]) -> str:
+    """A path to the file `source` names: the path itself, or for `builtin:NAME` the
+    shipped policy's bytes written to a temporary file (for readers that want a file,
+    such as the trainer's fine-tuning)."""
+    text = os.fspath(source)
+    if not text.startswith(BUILTIN):
+        return text
+    data = builtin_policy(text[len(BUILTIN) :])
+    fd, path = tempfile.mkstemp(prefix="aeolus-", suffix=".safetensors")
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
+    return path

@@ -1,0 +1,57 @@
+//! The shipped policy (`assets/policies/colav.safetensors`, `builtin:colav`): it loads,
+//! matches this build's observation layout and the sensors it records, and keeps the own
+//! ship clear of the target in the paper's three Fig. 13 encounters (rules 13, 14, 15).
+
+use std::path::Path;
+
+use aeolus_sim::eval::suite::SuiteSpec;
+use aeolus_sim::eval::{EvalOptions, evaluate, own_controller};
+use aeolus_sim::policy::{Policy, builtin_policies};
+use aeolus_sim::task::LAYOUT_VERSION;
+use aeolus_sim::training::TrainingSpec;
+
+#[test]
+fn the_shipped_policy_loads_and_records_how_it_was_trained() {
+    assert!(
+        builtin_policies().contains(&"colav"),
+        "{:?}",
+        builtin_policies()
+    );
+    let p = Policy::open("builtin:colav", Path::new(".")).unwrap();
+    assert_eq!(p.layout_version, LAYOUT_VERSION);
+    assert_eq!(p.observation_length(), p.sensors.layout().len);
+    // Trained on the paper's 4 × 4 areas with the encounter waypoints and the COLREG
+    // shaping (`assets/training/colav.toml`).
+    let scene: TrainingSpec = serde_json::from_str(p.scene.as_deref().unwrap()).unwrap();
+    assert_eq!((scene.grid, scene.area_size), (4, 500.0));
+    assert!(scene.encounters > 0.0 && scene.rewards.colreg.weight > 0.0);
+    assert!(p.ppo.as_deref().unwrap().contains("learning_rate"));
+}
+
+#[test]
+fn the_shipped_policy_keeps_clear_in_the_papers_three_encounters() {
+    let mut suite = SuiteSpec::load("paper").unwrap();
+    suite.cases.retain(|c| {
+        [
+            "rule13-overtaking",
+            "rule14-head-on",
+            "rule15-crossing-give-way",
+        ]
+        .contains(&c.name.as_str())
+    });
+    assert_eq!(suite.cases.len(), 3);
+    let own = "policy:builtin:colav";
+    let options = EvalOptions {
+        own: own_controller(own, &suite).unwrap(),
+        ..EvalOptions::default()
+    };
+    let report = evaluate(&suite, own, &options, Path::new("."), |_, _| {}).unwrap();
+    for case in &report.cases {
+        assert!(
+            case.collided_with.is_empty() && !case.terrain_contact,
+            "{}: {case:?}",
+            case.case
+        );
+        assert!(case.reached, "{}: waypoint not reached", case.case);
+    }
+}

@@ -1,0 +1,230 @@
+//! A COLREG shaping reward r_C: not the paper's, an option added where the paper's reward
+//! alone did not teach rules 14-17 (issue 17). Off by default (weight 0), so that the
+//! reward is eq. (48)-(63) as printed unless a configuration asks for it.
+//!
+//! Why this term: the paper's dynamic reward r_D (eq. 58-63) weighs a target by its
+//! bearing only, so the same geometry pays the same whichever vessel must give way, and
+//! an agent can earn it by passing ahead of a vessel it should keep clear of. The duties
+//! of the rules depend on the situation (rule 13-15 classification, `aeolus_colreg`), and
+//! each has a signature a policy can feel every step:
+//!
+//! - **Give-way** (head-on, crossing with the target to starboard): keeping clear the
+//!   COLREG way — altering to starboard, or slowing down, to pass port to port or astern of
+//!   the stand-on vessel — turns the line of sight to the target anticlockwise, and
+//!   crossing ahead of it or turning to port turns it clockwise. The term is the relative
+//!   velocity's anticlockwise part across the line of sight over the relative speed (at
+//!   least 1 m/s): the sine of the angle by which the vessels' relative motion passes
+//!   the collision course, to port positive, in [−1, 1], whatever the speeds. (Over U_max
+//!   instead, a 30° alteration of a motorboat at 5 m/s would earn a tenth, less than the
+//!   navigation reward it gives up: measured, the policy did not learn to give way.)
+//! - **Stand-on** (crossing with the target to port, being overtaken): hold course until
+//!   the late range, where rule 17(a)(ii) and (b) let it act. The term is −|Δψ|/Δψ_ref,
+//!   at most −1, beyond that range, for the heading's change Δψ since the encounter
+//!   began: a change of course, not the act of turning, so that a quick turn onto a new
+//!   course costs as long as the course is held (a yaw-rate penalty would not).
+//! - Overtaking (rule 13: keep clear, either side) and safe passings get no term: the
+//!   paper's distance penalties already cover them.
+//!
+//! The situation is classified from the radar track (what the agent senses), with the
+//! target's course over ground as its heading, when the risk of collision arises, and
+//! kept until the encounter ends ([`update_situations`]).
+
+use aeolus_colreg::{Sample, ScoreParams, Situation, classify, wrap};
+use aeolus_sensors::Track;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ParamError, check};
+
+/// Constants of the COLREG shaping reward (`rewards.colreg`). Every field has a default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ColregShaping {
+    /// Weight w_C of r_C per physics step. Default 0: off, the paper's reward.
+    pub weight: f64,
+    /// Targets farther than this get no term, m. Default 300: beyond the 200 m at which
+    /// the benchmark counts give-way action as early (`aeolus_colreg::ScoreParams`).
+    pub range: f64,
+    /// A stand-on vessel may act inside this range, m (rule 17(a)(ii)). Default 80, the
+    /// benchmark's late range.
+    pub late_range: f64,
+    /// Closest point of approach under which a target is a risk of collision, m.
+    /// Default 60, the benchmark's.
+    pub risk_distance: f64,
+    /// Head-on sector either side of the bow, degrees. Default 10, the benchmark's.
+    pub head_on_deg: f64,
+    /// Change of heading Δψ_ref at which the stand-on penalty is whole, degrees.
+    /// Default 30: the benchmark's readily apparent course change (a stand-on vessel's
+    /// change of half of it already costs half).
+    pub course_deg: f64,
+    /// Targets slower than this have no course to classify and get no term, m/s.
+    /// Default 0.5.
+    pub min_target_speed: f64,
+}
+
+impl Default for ColregShaping {
+    fn default() -> Self {
+        Self {
+            weight: 0.0,
+            range: 300.0,
+            late_range: 80.0,
+            risk_distance: 60.0,
+            head_on_deg: 10.0,
+            course_deg: 30.0,
+            min_target_speed: 0.5,
+        }
+    }
+}
+
+impl ColregShaping {
+    /// Checks every constant; the error names it under `prefix` (`rewards.colreg`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        let key = |k: &str| format!("{prefix}.{k}");
+        check(key("weight"), self.weight, 0.0, 100.0, "")?;
+        check(key("range"), self.range, 1.0, 1e5, " m")?;
+        check(key("late_range"), self.late_range, 0.0, self.range, " m")?;
+        check(key("risk_distance"), self.risk_distance, 0.1, 1e4, " m")?;
+        check(key("head_on_deg"), self.head_on_deg, 0.1, 45.0, " degrees")?;
+        check(key("course_deg"), self.course_deg, 0.1, 180.0, " degrees")?;
+        check(
+            key("min_target_speed"),
+            self.min_target_speed,
+            0.0,
+            100.0,
+            " m/s",
+        )
+    }
+}
+
+/// The own vessel as the shaping reads it, world frame, SI.
+#[derive(Clone, Copy, Debug)]
+pub struct OwnMotion {
+    /// Velocity over ground (east, north), m/s.
+    pub velocity: DVec2,
+    /// Heading, rad counterclockwise from east.
+    pub heading: f64,
+}
+
+/// One encounter under way, as remembered from when its risk of collision arose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EncounterMemory {
+    /// The target (its index in the scene's vessels, as the radar tracks it).
+    pub target: usize,
+    /// The situation then.
+    pub situation: Situation,
+    /// The own vessel's heading then, rad counterclockwise from east.
+    pub heading: f64,
+}
+
+/// The situation of `track` now, or `None` when it gets no term: out of range, too slow
+/// to have a course, or no risk of collision (rule 13-15 sectors, `aeolus_colreg`).
+pub fn classify_track(own: &OwnMotion, track: &Track, params: &ColregShaping) -> Option<Situation> {
+    let target_velocity = track.velocity.truncate();
+    if track.distance > params.range || target_velocity.length() < params.min_target_speed {
+        return None;
+    }
+    let own_sample = Sample {
+        t: 0.0,
+        position: DVec2::ZERO,
+        velocity: own.velocity,
+        heading: own.heading,
+    };
+    let target = Sample {
+        t: 0.0,
+        position: line_of_sight(own, track) * track.distance,
+        velocity: target_velocity,
+        heading: target_velocity.y.atan2(target_velocity.x),
+    };
+    let score = ScoreParams {
+        risk_distance: params.risk_distance,
+        head_on_deg: params.head_on_deg,
+        ..ScoreParams::default()
+    };
+    Some(classify(&own_sample, &target, &score)).filter(|&s| s != Situation::Safe)
+}
+
+/// Unit vector from the own vessel toward the tracked target, world frame.
+fn line_of_sight(own: &OwnMotion, track: &Track) -> DVec2 {
+    DVec2::from_angle(own.heading + track.bearing)
+}
+
+/// The situation of each target as it was when the risk of collision arose, kept while
+/// the encounter lasts (the own ship's manoeuvre changes the sectors it would be
+/// classified in now: a give-way vessel 20° to starboard of a head-on target sees it on
+/// its port bow, where it would stand on). An encounter ends when its target is out of
+/// range or untracked, or the two are opening (past and clear, rule 13(d)); then a new
+/// risk is classified afresh. `encounters` is the agent's memory of them.
+pub fn update_situations(
+    own: &OwnMotion,
+    tracks: &[Track],
+    params: &ColregShaping,
+    encounters: &mut Vec<EncounterMemory>,
+) {
+    encounters.retain(|e| {
+        tracks
+            .iter()
+            .any(|t| t.target == e.target && t.distance <= params.range && !opening(own, t))
+    });
+    for t in tracks {
+        if encounters.iter().all(|e| e.target != t.target) {
+            if let Some(situation) = classify_track(own, t, params) {
+                encounters.push(EncounterMemory {
+                    target: t.target,
+                    situation,
+                    heading: own.heading,
+                });
+            }
+        }
+    }
+}
+
+/// Whether the range to the target is growing.
+fn opening(own: &OwnMotion, track: &Track) -> bool {
+    (track.velocity.truncate() - own.velocity).dot(line_of_sight(own, track)) > 0.0
+}
+
+/// The term of the encounter `memory` with the target of `track`, in [−1, 1] (see the
+/// module documentation): give-way, the anticlockwise turn of the line of sight; stand-on
+/// beyond the late range, −|Δψ|/Δψ_ref; otherwise 0.
+pub fn shaping_term(
+    own: &OwnMotion,
+    track: &Track,
+    memory: &EncounterMemory,
+    params: &ColregShaping,
+) -> f64 {
+    match memory.situation {
+        Situation::HeadOn | Situation::CrossingGiveWay => {
+            // The relative velocity across the line of sight, anticlockwise: (v_t − v_own) ·
+            // (ẑ × l̂), over the relative speed.
+            let relative = track.velocity.truncate() - own.velocity;
+            let ccw = relative.dot(line_of_sight(own, track).perp());
+            (ccw / relative.length().max(1.0)).clamp(-1.0, 1.0)
+        }
+        Situation::CrossingStandOn | Situation::Overtaken if track.distance > params.late_range => {
+            let change = wrap(own.heading - memory.heading).abs().to_degrees();
+            -(change / params.course_deg).min(1.0)
+        }
+        _ => 0.0,
+    }
+}
+
+/// r_C = w_C · Σ over the `encounters` under way (see [`update_situations`]) of their
+/// terms; 0 with weight 0, the paper's reward.
+pub fn colreg_shaping(
+    own: &OwnMotion,
+    tracks: &[Track],
+    encounters: &[EncounterMemory],
+    params: &ColregShaping,
+) -> f64 {
+    if params.weight == 0.0 {
+        return 0.0;
+    }
+    let sum: f64 = encounters
+        .iter()
+        .filter_map(|e| {
+            let t = tracks.iter().find(|t| t.target == e.target)?;
+            Some(shaping_term(own, t, e, params))
+        })
+        .sum();
+    params.weight * sum
+}

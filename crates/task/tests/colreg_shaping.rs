@@ -1,0 +1,232 @@
+//! The COLREG shaping reward r_C against hand-worked encounters: the own vessel heads north
+//! at 5 m/s, the targets at 5 m/s on a collision course unless said.
+
+use std::f64::consts::FRAC_PI_2;
+
+use aeolus_colreg::Situation;
+use aeolus_sensors::Track;
+use aeolus_task::{
+    ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, classify_track,
+    colreg_shaping, shaping_term, step_reward, update_situations,
+};
+use glam::DVec2;
+
+/// The own vessel on `heading` (rad counterclockwise from east) at `speed`.
+fn own(heading: f64, speed: f64) -> OwnMotion {
+    OwnMotion {
+        velocity: DVec2::from_angle(heading) * speed,
+        heading,
+    }
+}
+
+/// An encounter in `situation` begun on a northerly heading.
+fn memory(situation: Situation) -> EncounterMemory {
+    EncounterMemory {
+        target: 7,
+        situation,
+        heading: FRAC_PI_2,
+    }
+}
+
+/// The track of a target at world position `at` (own vessel at the origin on `heading`)
+/// moving at `velocity`.
+fn track(own: &OwnMotion, at: DVec2, velocity: DVec2) -> Track {
+    let bearing = at.y.atan2(at.x) - own.heading;
+    Track {
+        target: 7,
+        distance: at.length(),
+        bearing: (bearing + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI,
+        incoming: 0.0,
+        orbital: 0.0,
+        velocity: velocity.extend(0.0),
+        age: 0.0,
+    }
+}
+
+fn on() -> ColregShaping {
+    ColregShaping {
+        weight: 0.1,
+        ..ColregShaping::default()
+    }
+}
+
+#[test]
+fn head_on_a_turn_to_starboard_pays_and_a_turn_to_port_costs() {
+    let p = on();
+    let north = own(FRAC_PI_2, 5.0);
+    let ahead = DVec2::new(0.0, 200.0);
+    let south = DVec2::new(0.0, -5.0);
+    let t = track(&north, ahead, south);
+    assert_eq!(classify_track(&north, &t, &p), Some(Situation::HeadOn));
+    assert!(
+        shaping_term(&north, &t, &memory(Situation::HeadOn), &p).abs() < 1e-12,
+        "collision course"
+    );
+    // 20° to starboard: the relative velocity crosses the line of sight anticlockwise at
+    // 5·sin 20° m/s, out of a relative speed |(0, −5) − 5·(sin 20°, cos 20°)|.
+    let turn = 20f64.to_radians();
+    let starboard = own(FRAC_PI_2 - turn, 5.0);
+    let t = track(&starboard, ahead, south);
+    let relative = (DVec2::new(0.0, -5.0) - starboard.velocity).length();
+    let expected = 5.0 * turn.sin() / relative;
+    assert!(
+        (shaping_term(&starboard, &t, &memory(Situation::HeadOn), &p) - expected).abs() < 1e-12
+    );
+    let port = own(FRAC_PI_2 + turn, 5.0);
+    let t = track(&port, ahead, south);
+    assert!((shaping_term(&port, &t, &memory(Situation::HeadOn), &p) + expected).abs() < 1e-12);
+}
+
+#[test]
+fn an_encounter_keeps_the_situation_it_began_in() {
+    let p = on();
+    let north = own(FRAC_PI_2, 5.0);
+    let (ahead, south) = (DVec2::new(0.0, 200.0), DVec2::new(0.0, -5.0));
+    let mut situations = Vec::new();
+    update_situations(&north, &[track(&north, ahead, south)], &p, &mut situations);
+    assert_eq!(situations, vec![memory(Situation::HeadOn)]);
+    // After 20° to starboard the target lies on the port bow, where a fresh look would
+    // stand on; the encounter stays head-on.
+    let turned = own(FRAC_PI_2 - 20f64.to_radians(), 5.0);
+    let t = track(&turned, ahead, south);
+    assert_eq!(
+        classify_track(&turned, &t, &p),
+        Some(Situation::CrossingStandOn)
+    );
+    update_situations(&turned, &[t], &p, &mut situations);
+    assert_eq!(situations, vec![memory(Situation::HeadOn)]);
+    // Past and clear (astern and opening), the encounter ends.
+    let past = track(&turned, DVec2::new(-30.0, -40.0), south);
+    update_situations(&turned, &[past], &p, &mut situations);
+    assert!(situations.is_empty());
+    // Out of range, or untracked, it ends too.
+    update_situations(&north, &[track(&north, ahead, south)], &p, &mut situations);
+    update_situations(&north, &[], &p, &mut situations);
+    assert!(situations.is_empty());
+}
+
+#[test]
+fn crossing_the_give_way_vessel_is_paid_for_passing_astern_and_charged_for_crossing_ahead() {
+    let p = on();
+    // From 150 m east and north, heading west: both at the point (0, 150) after 30 s.
+    let at = DVec2::new(150.0, 150.0);
+    let west = DVec2::new(-5.0, 0.0);
+    let north = own(FRAC_PI_2, 5.0);
+    let t = track(&north, at, west);
+    assert_eq!(
+        classify_track(&north, &t, &p),
+        Some(Situation::CrossingGiveWay)
+    );
+    // At speed v northward:
+    for v in [2.5, 5.0, 10.0] {
+        let o = own(FRAC_PI_2, v);
+        let term = shaping_term(
+            &o,
+            &track(&o, at, west),
+            &memory(Situation::CrossingGiveWay),
+            &p,
+        );
+        // The relative velocity (−5, −v) crosses the line of sight anticlockwise at
+        // (5 − v)/√2 m/s out of √(25 + v²).
+        let expected = (5.0 - v) / 2f64.sqrt() / (25.0 + v * v).sqrt();
+        assert!(
+            (term - expected).abs() < 1e-12,
+            "v = {v}: {term} against {expected}"
+        );
+    }
+}
+
+#[test]
+fn the_stand_on_vessel_is_charged_for_changing_course_until_the_late_range() {
+    let p = on();
+    // Mirrored: from the west, heading east, the target gives way to the own vessel.
+    let north = own(FRAC_PI_2, 5.0);
+    let east = DVec2::new(5.0, 0.0);
+    let far = track(&north, DVec2::new(-150.0, 150.0), east);
+    assert_eq!(
+        classify_track(&north, &far, &p),
+        Some(Situation::CrossingStandOn)
+    );
+    let stand_on = memory(Situation::CrossingStandOn);
+    let term = |o: &OwnMotion, at: DVec2| shaping_term(o, &track(o, at, east), &stand_on, &p);
+    assert_eq!(term(&north, DVec2::new(-150.0, 150.0)), 0.0, "course held");
+    // 10° to port costs a third (of the 30° reference), to starboard as much; 45°, all.
+    let port = own(FRAC_PI_2 + 10f64.to_radians(), 5.0);
+    assert!((term(&port, DVec2::new(-150.0, 150.0)) + 1.0 / 3.0).abs() < 1e-12);
+    let starboard = own(FRAC_PI_2 - 10f64.to_radians(), 5.0);
+    assert!((term(&starboard, DVec2::new(-150.0, 150.0)) + 1.0 / 3.0).abs() < 1e-12);
+    let hard = own(FRAC_PI_2 - 45f64.to_radians(), 5.0);
+    assert_eq!(term(&hard, DVec2::new(-150.0, 150.0)), -1.0, "at most −1");
+    // Inside the late range rule 17 lets it act.
+    assert_eq!(term(&hard, DVec2::new(-50.0, 50.0)), 0.0);
+}
+
+#[test]
+fn overtaking_safe_slow_and_distant_targets_get_no_term() {
+    let p = on();
+    let north = own(FRAC_PI_2, 5.0);
+    // Overtaking a slower vessel on the same course: the distance penalties cover it.
+    let slower = track(&north, DVec2::new(0.0, 100.0), DVec2::new(0.0, 2.0));
+    assert_eq!(
+        classify_track(&north, &slower, &p),
+        Some(Situation::Overtaking)
+    );
+    assert_eq!(
+        shaping_term(&north, &slower, &memory(Situation::Overtaking), &p),
+        0.0
+    );
+    // Passing 100 m clear (beyond the risk distance), adrift, or beyond the range.
+    let clear = track(&north, DVec2::new(100.0, 200.0), DVec2::new(0.0, -5.0));
+    let adrift = track(&north, DVec2::new(0.0, 200.0), DVec2::new(0.0, -0.1));
+    let far = track(&north, DVec2::new(0.0, 400.0), DVec2::new(0.0, -5.0));
+    for t in [clear, adrift, far] {
+        assert_eq!(classify_track(&north, &t, &p), None, "{t:?}");
+    }
+}
+
+#[test]
+fn the_shaping_adds_to_the_papers_total_and_is_off_by_default() {
+    let north = own(FRAC_PI_2 - 20f64.to_radians(), 5.0);
+    let tracks = [track(&north, DVec2::new(0.0, 200.0), DVec2::new(0.0, -5.0))];
+    let situations = [memory(Situation::HeadOn)];
+    let input = RewardInput {
+        velocity: north.velocity,
+        forward: DVec2::from_angle(north.heading),
+        to_waypoint: DVec2::Y,
+        collision: false,
+        sonar: &[],
+        sonar_range: 150.0,
+        tracks: &tracks,
+        max_speed: 25.0,
+        max_steps: 10_000.0,
+        encounters: &situations,
+    };
+    let paper = step_reward(&input, &RewardParams::default());
+    assert_eq!(paper.r_c, 0.0);
+    let shaped_params = RewardParams {
+        colreg: on(),
+        ..RewardParams::default()
+    };
+    let shaped = step_reward(&input, &shaped_params);
+    let term = shaping_term(&north, &tracks[0], &situations[0], &on());
+    assert!(term > 0.0);
+    assert!((shaped.r_c - 0.1 * term).abs() < 1e-15);
+    assert!((shaped.r_c - colreg_shaping(&north, &tracks, &situations, &on())).abs() < 1e-15);
+    assert!((shaped.r_total - (paper.r_total + shaped.r_c)).abs() < 1e-12);
+    assert_eq!(shaped.reward, shaped.r_total);
+}
+
+#[test]
+fn bad_shaping_constants_name_their_key() {
+    let mut params = RewardParams::default();
+    params.colreg.weight = -1.0;
+    let e = params.validate("rewards").unwrap_err();
+    assert_eq!(e.key, "rewards.colreg.weight");
+    params.colreg = ColregShaping {
+        late_range: 500.0,
+        ..ColregShaping::default()
+    };
+    let e = params.validate("rewards").unwrap_err();
+    assert_eq!(e.key, "rewards.colreg.late_range");
+}
