@@ -31,8 +31,12 @@ pub fn builtin_policy(name: &str) -> Option<&'static [u8]> {
 
 /// The sensors a policy observes through and how often it decides: those of the training
 /// scene it was trained in (its file's `scene` metadata), so that it runs in any scenario
-/// whatever that scenario's own sensors; the defaults below for a file without it.
-#[derive(Clone, Debug, PartialEq)]
+/// whatever that scenario's own sensors; the defaults below for a file without it. Read
+/// from the scene's JSON leniently: its other keys are ignored (a policy trained by a
+/// later version, whose scene has keys this one does not know, still runs), and a missing
+/// one is the training scene's default.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(default)]
 pub struct PolicySensors {
     /// The sonar. Default: the training scene's default (a ping every 0.1 s).
     pub sonar: SonarSpec,
@@ -47,41 +51,6 @@ pub struct PolicySensors {
 impl Default for PolicySensors {
     fn default() -> Self {
         Self::of(&TrainingSpec::default())
-    }
-}
-
-/// The sensor keys of a training scene's configuration, read leniently: the other keys are
-/// ignored (a policy trained by a later version, whose scene has keys this one does not
-/// know, still runs), and a missing one is the training scene's default.
-#[derive(serde::Deserialize)]
-#[serde(default)]
-struct RecordedSensors {
-    sonar: SonarSpec,
-    radar: RadarSpec,
-    observation: ObservationSpec,
-    decision_period: usize,
-}
-
-impl Default for RecordedSensors {
-    fn default() -> Self {
-        let s = PolicySensors::default();
-        Self {
-            sonar: s.sonar,
-            radar: s.radar,
-            observation: s.observation,
-            decision_period: s.decision_period,
-        }
-    }
-}
-
-impl From<RecordedSensors> for PolicySensors {
-    fn from(r: RecordedSensors) -> Self {
-        Self {
-            sonar: r.sonar,
-            radar: r.radar,
-            observation: r.observation,
-            decision_period: r.decision_period,
-        }
     }
 }
 
@@ -308,9 +277,8 @@ impl Policy {
         }
         let scene = meta.get("scene").cloned();
         let sensors = match &scene {
-            Some(json) => serde_json::from_str::<RecordedSensors>(json)
-                .map_err(|e| bad!(name, "metadata `scene`: {e}"))?
-                .into(),
+            Some(json) => serde_json::from_str::<PolicySensors>(json)
+                .map_err(|e| bad!(name, "metadata `scene`: {e}"))?,
             None => PolicySensors::default(),
         };
         // A file without the scene is checked where it is put to use

@@ -7,9 +7,10 @@ use std::time::Instant;
 use glam::DVec3;
 use serde::Serialize;
 
-use aeolus_colreg::{ScoreParams, judge, pair_metrics};
+use aeolus_colreg::ScoreParams;
 
 use crate::error::SimError;
+use crate::eval::report::judge_targets;
 use crate::eval::run::{CaseRun, sample};
 use crate::recording::Recorder;
 pub use crate::recording::RecordingSummary;
@@ -147,19 +148,8 @@ impl Judge {
 
     fn verdicts(self) -> BTreeMap<String, EncounterVerdict> {
         let p = ScoreParams::default();
-        let own = &self.run.tracks[0];
-        self.run.tracks[1..]
-            .iter()
-            .enumerate()
-            .map(|(k, target)| {
-                let m = pair_metrics(
-                    own,
-                    target,
-                    Some(&self.run.hull_gaps[k]),
-                    Some(&self.run.contacts[k]),
-                    &p,
-                );
-                let v = judge(&m, &p);
+        judge_targets(&self.run, &p)
+            .map(|(target, m, v)| {
                 let verdict = EncounterVerdict {
                     situation: m.situation,
                     rule: v.rule,

@@ -60,6 +60,28 @@ fn steering_policy_with(version: u32, thrust: f32, rays: usize, scene: Option<St
     safetensors::tensor::serialize(views, Some(meta)).unwrap()
 }
 
+/// A calm-water trial of `duration` s: the motorboat from the origin heading east on the
+/// policy in `file`, held to `speed`, along `waypoints`.
+fn policy_trial(
+    file: &str,
+    speed: Option<f64>,
+    duration: f64,
+    waypoints: Vec<[f64; 2]>,
+) -> ScenarioSpec {
+    let mut spec = ScenarioSpec::calm_trial(
+        "motorboat",
+        StartPose::default(),
+        ControllerSpec::Policy {
+            path: file.into(),
+            radius: 15.0,
+            speed,
+        },
+        duration,
+    );
+    spec.vessels[0].waypoints = waypoints;
+    spec
+}
+
 #[test]
 fn the_hand_built_policy_computes_its_closed_form() {
     let p = Policy::from_bytes(&steering_policy(LAYOUT_VERSION), "steer").unwrap();
@@ -136,17 +158,7 @@ fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
         ("old.safetensors", "layout"),
         ("missing.safetensors", "missing.safetensors"),
     ] {
-        let mut spec = ScenarioSpec::calm_trial(
-            "motorboat",
-            StartPose::default(),
-            ControllerSpec::Policy {
-                path: file.into(),
-                radius: 15.0,
-                speed: None,
-            },
-            1.0,
-        );
-        spec.vessels[0].waypoints = vec![[100.0, 0.0]];
+        let spec = policy_trial(file, None, 1.0, vec![[100.0, 0.0]]);
         let err = aeolus_sim::world::World::from_spec(&spec, Path::new(&dir))
             .unwrap_err()
             .to_string();
@@ -175,17 +187,7 @@ fn a_policy_observes_through_the_sensors_it_was_trained_with() {
     let dir = std::env::temp_dir().join(format!("aeolus-policy-nine-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("nine.safetensors"), &bytes).unwrap();
-    let mut spec = ScenarioSpec::calm_trial(
-        "motorboat",
-        StartPose::default(),
-        ControllerSpec::Policy {
-            path: "nine.safetensors".into(),
-            radius: 15.0,
-            speed: None,
-        },
-        60.0,
-    );
-    spec.vessels[0].waypoints = vec![[150.0, 100.0]];
+    let spec = policy_trial("nine.safetensors", None, 60.0, vec![[150.0, 100.0]]);
     let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
     assert_eq!(summary.vessels["motorboat"].waypoints_reached, 1);
     // A scene written by a later version, with a key this one does not know: its sensors
@@ -222,17 +224,7 @@ fn a_cruise_speed_caps_the_policys_thrust() {
     )
     .unwrap();
     let final_speed = |speed: Option<f64>| {
-        let mut spec = ScenarioSpec::calm_trial(
-            "motorboat",
-            StartPose::default(),
-            ControllerSpec::Policy {
-                path: "full.safetensors".into(),
-                radius: 15.0,
-                speed,
-            },
-            30.0,
-        );
-        spec.vessels[0].waypoints = vec![[5000.0, 0.0]];
+        let spec = policy_trial("full.safetensors", speed, 30.0, vec![[5000.0, 0.0]]);
         let model = aeolus_sim::world::WorldModel::compile(&spec, &dir).unwrap();
         let mut world = aeolus_sim::world::World::new(model.clone(), 0).unwrap();
         let mut pilots = aeolus_sim::world::Pilots::new(&model);
@@ -246,17 +238,7 @@ fn a_cruise_speed_caps_the_policys_thrust() {
     assert!((5.0..5.8).contains(&capped), "{capped} m/s");
     assert!(final_speed(None) > 15.0);
     // Out of range: named.
-    let mut spec = ScenarioSpec::calm_trial(
-        "motorboat",
-        StartPose::default(),
-        ControllerSpec::Policy {
-            path: "full.safetensors".into(),
-            radius: 15.0,
-            speed: Some(-1.0),
-        },
-        1.0,
-    );
-    spec.vessels[0].waypoints = vec![[100.0, 0.0]];
+    let spec = policy_trial("full.safetensors", Some(-1.0), 1.0, vec![[100.0, 0.0]]);
     let err = aeolus_sim::world::World::from_spec(&spec, &dir)
         .unwrap_err()
         .to_string();

@@ -67,27 +67,36 @@ pub struct CaseReport {
     pub islands: Vec<crate::terrain::Heightmap>,
 }
 
+/// The own ship's (track 0's) encounter with each target of `run`, in order: the target's
+/// track, the pair's metrics and the verdict.
+pub(crate) fn judge_targets<'a>(
+    run: &'a CaseRun,
+    p: &'a ScoreParams,
+) -> impl Iterator<Item = (&'a Track, PairMetrics, Verdict)> + 'a {
+    let own = &run.tracks[0];
+    run.tracks[1..].iter().enumerate().map(move |(k, target)| {
+        let metrics = pair_metrics(
+            own,
+            target,
+            Some(&run.hull_gaps[k]),
+            Some(&run.contacts[k]),
+            p,
+        );
+        let verdict = judge(&metrics, p);
+        (target, metrics, verdict)
+    })
+}
+
 /// The report of a case's run.
 pub fn score_case(case: &CaseSpec, repeat: u64, run: &CaseRun, p: &ScoreParams) -> CaseReport {
     let own = &run.tracks[0];
-    let encounters: Vec<EncounterReport> = run.tracks[1..]
-        .iter()
+    let encounters: Vec<EncounterReport> = judge_targets(run, p)
         .enumerate()
-        .map(|(k, target)| {
-            let metrics = pair_metrics(
-                own,
-                target,
-                Some(&run.hull_gaps[k]),
-                Some(&run.contacts[k]),
-                p,
-            );
-            let verdict = judge(&metrics, p);
-            EncounterReport {
-                target: target.name.clone(),
-                expected: case.targets[k].expect,
-                metrics,
-                verdict,
-            }
+        .map(|(k, (target, metrics, verdict))| EncounterReport {
+            target: target.name.clone(),
+            expected: case.targets[k].expect,
+            metrics,
+            verdict,
         })
         .collect();
     let route = route_metrics(own, run.waypoint, WAYPOINT_RADIUS);

@@ -568,8 +568,9 @@ impl TrainingScene {
             &self.model.spec.weather,
         );
         let shaping = &self.model.spec.rewards.colreg;
-        let areas: Vec<usize> = self.agents.iter().map(|a| a.area).collect();
         let other_areas = self.model.spec.sensors_see_other_areas;
+        // Agents are numbered area by area (`spawn_agents`): vessel j is in area j / k.
+        let per_area = self.model.spec.agents_per_area;
         let agents = &mut self.agents;
         // The sea's next synthesis, due at the start of the next step whatever the sensors
         // see, fills the gaps the agents' uneven sensing leaves.
@@ -609,7 +610,10 @@ impl TrainingScene {
                         );
                     }
                     if !other_areas {
-                        agent.radar.tracks.retain(|t| areas[t.target] == agent.area);
+                        agent
+                            .radar
+                            .tracks
+                            .retain(|t| t.target / per_area == agent.area);
                     }
                     if shaping.weight > 0.0 {
                         let me = &scene.vessels[i];
