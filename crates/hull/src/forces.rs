@@ -207,7 +207,15 @@ pub struct HullWrench {
 #[derive(Clone, Debug, Default)]
 pub struct HullForces {
     world: Vec<DVec3>,
+    /// The vertices that need a water sample: a corner of a triangle with a corner at or
+    /// below the surface's ceiling.
+    needed: Vec<bool>,
+    /// Their indices and horizontal positions, in mesh order.
+    queried: Vec<u32>,
     horizontal: Vec<[f64; 2]>,
+    samples: Vec<SurfacePoint>,
+    /// One sample per vertex: the water under it, or none (an elevation of −∞) where every
+    /// triangle it belongs to lies above the ceiling.
     water: Vec<SurfacePoint>,
 }
 
@@ -217,8 +225,20 @@ impl HullForces {
         Self::default()
     }
 
-    /// The hull's vertices in the world, and one water sample under each (shared by its
-    /// triangles).
+    /// How many vertices the last [`HullForces::compute`] asked the water for (the others
+    /// were certainly dry, above [`WaterSurface::ceiling`]).
+    pub fn sampled_vertices(&self) -> usize {
+        self.horizontal.len()
+    }
+
+    /// The hull's vertices in the world, and one water sample under each that a triangle
+    /// can need (shared by its triangles).
+    ///
+    /// A triangle whose three corners lie above the surface's ceiling is certainly dry: its
+    /// aerodynamic force needs no water, so its corners are not sampled unless a triangle
+    /// that may be wet shares them (a clipped triangle needs every corner's depth and
+    /// velocity). The deck and upper topsides of a vessel in a moderate sea are about half
+    /// its vertices, and the surface queries are most of the cost of the forces in waves.
     #[inline]
     fn sample_water(&mut self, mesh: &HullMesh, state: &BodyState, water: &impl WaterSurface) {
         self.world.clear();
@@ -227,10 +247,44 @@ impl HullForces {
                 .iter()
                 .map(|&v| state.position + state.orientation * v),
         );
+        let ceiling = water.ceiling();
         self.horizontal.clear();
-        self.horizontal
-            .extend(self.world.iter().map(|p| [p.x, p.y]));
-        water.surface_points(&self.horizontal, &mut self.water);
+        self.queried.clear();
+        if ceiling == f64::INFINITY {
+            // No bound (still water, whose samples cost less than the sorting): every vertex.
+            self.horizontal
+                .extend(self.world.iter().map(|p| [p.x, p.y]));
+            water.surface_points(&self.horizontal, &mut self.water);
+            return;
+        }
+        self.needed.clear();
+        self.needed.resize(self.world.len(), false);
+        for tri in &mesh.triangles {
+            let idx = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+            if idx.iter().any(|&i| self.world[i].z <= ceiling) {
+                for i in idx {
+                    self.needed[i] = true;
+                }
+            }
+        }
+        for (i, p) in self.world.iter().enumerate() {
+            if self.needed[i] {
+                self.queried.push(i as u32);
+                self.horizontal.push([p.x, p.y]);
+            }
+        }
+        water.surface_points(&self.horizontal, &mut self.samples);
+        self.water.clear();
+        self.water.resize(
+            self.world.len(),
+            SurfacePoint {
+                elevation: f64::NEG_INFINITY,
+                velocity: [0.0; 3],
+            },
+        );
+        for (&i, sample) in self.queried.iter().zip(&self.samples) {
+            self.water[i as usize] = *sample;
+        }
     }
 
     /// The wrench on `mesh` (body frame, centre of gravity `cog` in the body frame, axial
@@ -248,7 +302,7 @@ impl HullForces {
         params: &HullForceParams,
     ) -> HullWrench {
         self.sample_water(mesh, state, water);
-        let flow = Flow::new(&self.water, cog, length, state, wind, params);
+        let flow = Flow::new(&self.world, &self.water, cog, length, state, wind, params);
         let mut out = HullWrench::default();
         for tri in &mesh.triangles {
             // Plain indexing, not `array::map`: the closures of `map` were not inlined, and
@@ -319,9 +373,10 @@ struct Flow<'a> {
 
 impl<'a> Flow<'a> {
     /// The flow of a step over a hull of axial length `length` (m) with its centre of
-    /// gravity at `cog` (body frame), whose vertices see the water `water`.
+    /// gravity at `cog` (body frame), whose vertices `world` see the water `water`.
     #[inline]
     fn new(
+        world: &[DVec3],
         water: &[SurfacePoint],
         cog: DVec3,
         length: f64,
@@ -339,15 +394,19 @@ impl<'a> Flow<'a> {
         // the orbital motion, would explode (10¹⁰ N on a 3.5 t boat); one that turns,
         // heaves or rolls on the spot likewise. The flow speed used here is the largest of
         // the speed through the (mean) water, |U − ū_water|, and |Ω|·L/2, and at least
-        // 1 mm/s, below which any drag ∝ |V|² is negligible.
-        let mean_water = if water.is_empty() {
+        // 1 mm/s, below which any drag ∝ |V|² is negligible. The mean is over the
+        // vertices under water, which the flow wets (none: still water).
+        let (sum, wetted) = world
+            .iter()
+            .zip(water)
+            .filter(|(p, w)| p.z <= w.elevation)
+            .fold((DVec3::ZERO, 0usize), |(sum, k), (_, w)| {
+                (sum + DVec3::from_array(w.velocity), k + 1)
+            });
+        let mean_water = if wetted == 0 {
             DVec3::ZERO
         } else {
-            water
-                .iter()
-                .map(|w| DVec3::from_array(w.velocity))
-                .sum::<DVec3>()
-                / water.len() as f64
+            sum / wetted as f64
         } + current;
         let speed = (state.linear_velocity - mean_water)
             .length()

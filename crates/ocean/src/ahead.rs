@@ -8,13 +8,14 @@ use crate::{OceanField, SurfacePoint, SurfaceSample, WaterSurface};
 ///
 /// The elevation follows the kinematic free-surface condition ∂η/∂t = v_z − v_h·∇η with the
 /// synthesised particle velocity, so its error is second order in `lead` (about
-/// ½·(ω·lead)²·a for a wave of amplitude a and frequency ω). The velocity, normal and
+/// ½·(ω·lead)²·a for a wave of amplitude a and frequency ω), either way in time. The velocity, normal and
 /// Jacobian are the fields' own. A field without particle velocity is simply held.
 #[derive(Clone, Copy, Debug)]
 pub struct Ahead<'a> {
     /// The synthesised fields.
     pub field: &'a OceanField,
-    /// Time past `field.time`, s.
+    /// Time past `field.time`, s: negative before it (the first half of a centred update
+    /// interval, see [`crate::Ocean::step_to`]).
     pub lead: f64,
 }
 
@@ -36,6 +37,10 @@ impl WaterSurface for Ahead<'_> {
 
     fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
         self.field.surface_points_ahead(points, self.lead, out);
+    }
+
+    fn ceiling(&self) -> f64 {
+        self.field.ceiling(self.lead)
     }
 
     fn elevation(&self, x: f64, y: f64) -> f64 {

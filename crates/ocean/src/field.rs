@@ -57,6 +57,60 @@ pub struct CascadeField {
     /// queries: one interpolation reads every field of a corner from one or two cache lines,
     /// where the separate buffers would cost two lines per field.
     pub(crate) nodes: Vec<QueryNode>,
+    /// Extremes of the nodes, for [`crate::WaterSurface::ceiling`]; rebuilt with them.
+    pub(crate) bound: CascadeBound,
+    /// Whether the surface queries leave this cascade out: its waves are too faint to
+    /// matter ([`crate::CascadeReach::is_quiet`]). Its fields are synthesised all the same.
+    /// Set from the spectrum by [`crate::CpuSynthesis::new_field`]; default false.
+    pub quiet: bool,
+}
+
+/// The extremes of one cascade's query nodes that bound what a surface query can return
+/// (see [`crate::OceanField::ceiling`]): a bilinear interpolation is a convex combination of
+/// its four corners, so it never leaves their range, and its gradient inside a cell is a
+/// combination of the differences between neighbouring nodes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct CascadeBound {
+    /// Highest node height max h, m.
+    pub height: f32,
+    /// Largest |v_z| of a node, m/s.
+    pub vertical_speed: f32,
+    /// Largest |v_x| and |v_y| of a node, m/s.
+    pub horizontal_velocity: [f32; 2],
+    /// Largest |∂h/∂x| and |∂h/∂y| of a node (the synthesised slope). Components, not
+    /// norms, so that the bound of several blocks of nodes is the largest of theirs
+    /// whatever the blocks.
+    pub slope: [f32; 2],
+    /// Largest |Δ| between neighbouring nodes (periodic) along x0 and y0 of λD_x, λD_y and
+    /// h, in that order: [Δ_x λD_x, Δ_y λD_x, Δ_x λD_y, Δ_y λD_y, Δ_x h, Δ_y h], m. Times
+    /// the cells per metre they bound the bilinear gradients the inversion reads.
+    pub steps: [f32; 6],
+}
+
+impl CascadeBound {
+    /// The bound of two sets of nodes together.
+    fn max(self, other: Self) -> Self {
+        let mut steps = self.steps;
+        for (s, o) in steps.iter_mut().zip(other.steps) {
+            *s = s.max(o);
+        }
+        let pairwise = |a: [f32; 2], b: [f32; 2]| [a[0].max(b[0]), a[1].max(b[1])];
+        Self {
+            height: self.height.max(other.height),
+            vertical_speed: self.vertical_speed.max(other.vertical_speed),
+            horizontal_velocity: pairwise(self.horizontal_velocity, other.horizontal_velocity),
+            slope: pairwise(self.slope, other.slope),
+            steps,
+        }
+    }
+
+    /// The lowest bound (of no nodes).
+    fn empty() -> Self {
+        Self {
+            height: f32::NEG_INFINITY,
+            ..Self::default()
+        }
+    }
 }
 
 /// The fields of one grid node the surface queries read, in 32 bytes: a corner and its
@@ -102,25 +156,29 @@ impl CascadeField {
                 buffer(velocity),
             ],
             nodes: vec![QueryNode::default(); n * n],
+            bound: CascadeBound::default(),
+            quiet: false,
         }
     }
 
-    /// Rebuilds [`CascadeField::nodes`] from the pair buffers (after a synthesis); empty
-    /// (velocity) buffers leave their zero lanes alone.
+    /// Rebuilds [`CascadeField::nodes`] and their bound from the pair buffers (after a
+    /// synthesis); empty (velocity) buffers leave their lanes zero.
     pub fn interleave(&mut self) {
-        interleave_into(&mut self.nodes, &self.pairs, 0);
+        self.bound = interleave_into(&mut self.nodes, &self.pairs, 0, self.n);
     }
 
     /// [`CascadeField::interleave`] in blocks of rows on the current rayon pool (the same
-    /// result).
+    /// result: the bound is a maximum, which does not depend on the blocks).
     pub fn interleave_parallel(&mut self) {
         use rayon::prelude::*;
         let block = 16 * self.n;
-        let pairs = &self.pairs;
-        self.nodes
+        let (pairs, n) = (&self.pairs, self.n);
+        self.bound = self
+            .nodes
             .par_chunks_mut(block)
             .enumerate()
-            .for_each(|(i, nodes)| interleave_into(nodes, pairs, i * block));
+            .map(|(i, nodes)| interleave_into(nodes, pairs, i * block, n))
+            .reduce(CascadeBound::empty, CascadeBound::max);
     }
 
     /// The buffer of `pair`.
@@ -179,23 +237,71 @@ impl CascadeField {
     }
 }
 
-/// Writes the nodes from `start` on (as many as `nodes` holds) from the pair buffers.
-fn interleave_into(nodes: &mut [QueryNode], pairs: &[Vec<Complex32>; 6], start: usize) {
-    let end = start + nodes.len();
-    let [d, hs, slope, _, vxy, vz] = pairs;
-    let geometry = d[start..end]
-        .iter()
-        .zip(&hs[start..end])
-        .zip(&slope[start..end]);
-    if vxy.is_empty() || vz.is_empty() {
-        for (node, ((d, hs), sl)) in nodes.iter_mut().zip(geometry) {
-            node.0[..5].copy_from_slice(&[d.re, d.im, hs.re, sl.re, sl.im]);
-        }
-        return;
+/// Writes the nodes of the whole x-rows from `start` on (as many as `nodes` holds) from
+/// the pair buffers of an `n × n` grid, and returns their bound: in the same pass, which
+/// reads every buffer anyway (a second pass over the nodes cost a fifth of a 256² update).
+///
+/// The bound is taken lane by lane over whole nodes, so that it vectorises; the speeds and
+/// slopes are later bounded by the norms of their components' extremes (at most √2 above
+/// the extreme of the norm). Differences to the next row and column wrap around the periodic
+/// patch (n is a power of two).
+fn interleave_into(
+    nodes: &mut [QueryNode],
+    pairs: &[Vec<Complex32>; 6],
+    start: usize,
+    n: usize,
+) -> CascadeBound {
+    // `max` without f32::max's NaN handling, which keeps the loops from vectorising.
+    #[inline(always)]
+    fn most(a: f32, b: f32) -> f32 {
+        if a > b { a } else { b }
     }
-    let all = geometry.zip(&vxy[start..end]).zip(&vz[start..end]);
-    for (node, ((((d, hs), sl), v), w)) in nodes.iter_mut().zip(all) {
-        node.0 = [d.re, d.im, hs.re, sl.re, sl.im, v.re, v.im, w.re];
+    let [d, hs, slope, _, vxy, vz] = pairs;
+    let velocity = !(vxy.is_empty() || vz.is_empty());
+    let mask = n - 1;
+    let (mut high, mut size) = ([f32::NEG_INFINITY; 8], [0.0f32; 8]);
+    let (mut step_x, mut step_y) = ([0.0f32; 3], [0.0f32; 3]);
+    for (k, row_nodes) in nodes.chunks_exact_mut(n).enumerate() {
+        let ix = start / n + k;
+        let (here, next) = (ix * n, ((ix + 1) & mask) * n);
+        let (d_row, d_next) = (&d[here..here + n], &d[next..next + n]);
+        let (h_row, h_next) = (&hs[here..here + n], &hs[next..next + n]);
+        let sl_row = &slope[here..here + n];
+        for iy in 0..n {
+            let (dn, hn) = (d_row[iy], h_row[iy]);
+            let sl = sl_row[iy];
+            let (v, w) = if velocity {
+                (vxy[here + iy], vz[here + iy])
+            } else {
+                (Complex32::ZERO, Complex32::ZERO)
+            };
+            let p = [dn.re, dn.im, hn.re, sl.re, sl.im, v.re, v.im, w.re];
+            row_nodes[iy].0 = p;
+            for k in 0..8 {
+                high[k] = most(high[k], p[k]);
+                size[k] = most(size[k], p[k].abs());
+            }
+            let j = (iy + 1) & mask;
+            let along_x = [d_next[iy].re, d_next[iy].im, h_next[iy].re];
+            let along_y = [d_row[j].re, d_row[j].im, h_row[j].re];
+            for k in 0..3 {
+                step_x[k] = most(step_x[k], (along_x[k] - p[k]).abs());
+                step_y[k] = most(step_y[k], (along_y[k] - p[k]).abs());
+            }
+        }
+    }
+    const H: usize = LANE_HEIGHT;
+    const V: usize = LANE_VELOCITY;
+    const S: usize = LANE_SLOPE;
+    // Lanes 0, 1, 2 are λD_x, λD_y, h (`LANE_DISPLACEMENT`, `LANE_HEIGHT`).
+    CascadeBound {
+        height: high[H],
+        vertical_speed: size[V + 2],
+        horizontal_velocity: [size[V], size[V + 1]],
+        slope: [size[S], size[S + 1]],
+        steps: [
+            step_x[0], step_y[0], step_x[1], step_y[1], step_x[2], step_y[2],
+        ],
     }
 }
 

@@ -60,8 +60,10 @@ pub use dispersion::Dispersion;
 pub use error::OceanError;
 pub use field::{CascadeField, FieldPair, OceanField};
 pub use ocean::{Engine, Ocean};
-pub use ocean_spectrum::{CascadeSpectrum, OceanSpectrum, WaveMode};
-pub use params::{Backend, OceanParams, SpectrumKind};
+pub use ocean_spectrum::{
+    CascadeReach, CascadeSpectrum, OceanSpectrum, QUIET_HEIGHT, QUIET_SLOPE, QUIET_SPEED, WaveMode,
+};
+pub use params::{Backend, COMPACT_UPDATE_INTERVAL, OceanParams, SpectrumKind};
 pub use spectrum::Spectrum;
 pub use spreading::Spreading;
 pub use surface::{

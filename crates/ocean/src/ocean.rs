@@ -131,29 +131,36 @@ impl Ocean {
         self.now = t;
     }
 
-    /// Moves the ocean to simulation time `t`, s, as a simulator steps it: synthesises when
-    /// [`OceanParams::update_interval`] has passed since the last synthesis (or `t` is
-    /// earlier than it), and otherwise lets the queries extrapolate the last fields to `t`
-    /// (see [`OceanField::ahead`]). Returns whether it synthesised.
+    /// Moves the ocean to simulation time `t`, s, as a simulator steps it. The sea is
+    /// synthesised at the multiples of [`OceanParams::update_interval`], and each synthesis
+    /// serves the half interval either side of its time: `t` is answered from the
+    /// synthesis nearest to it (made now if the last one was another), extrapolated
+    /// backward or forward to `t` (see [`OceanField::ahead`]). Centred so, no query
+    /// reaches more than half an interval from its fields: the extrapolation's error,
+    /// second order in the lead, is a quarter of what fields made at an interval's start
+    /// would err at its end. The fields at a time depend on that time alone, not on the
+    /// steps that led there (a rewound world replays its sea exactly). An interval of 0
+    /// synthesises at every new `t`. Returns whether it synthesised.
     pub fn step_to(&mut self, t: f64) -> bool {
-        let since = t - self.field.time;
-        // Steps accumulate Δt in floating point: a whisker below the interval counts.
         let interval = self.spectrum.params.update_interval;
-        let due = since < 0.0 || since >= interval - 1e-9;
+        // Which multiple of the interval serves t; steps accumulate Δt in floating point, so
+        // a whisker below a midpoint counts. Times are always k·interval, computed so.
+        let k = (t / interval + 0.5 + 1e-9).floor();
+        let at = if interval > 0.0 { k * interval } else { t };
+        let due = at != self.field.time;
         if due {
-            self.synthesize(t);
+            self.synthesize(at);
             // On the GPU the next update is launched now and read back when it is due, an
             // interval of physics later: the step never waits on a GPU it just started.
             #[cfg(feature = "gpu")]
             if let Engine::Gpu(g) = &mut self.engine {
                 if interval > 0.0 {
                     // A failed launch is redone synchronously at the next update.
-                    let _ = g.launch(t + interval);
+                    let _ = g.launch((k + 1.0) * interval);
                 }
             }
-        } else {
-            self.now = t;
         }
+        self.now = t;
         due
     }
 
@@ -175,6 +182,10 @@ impl WaterSurface for Ocean {
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
         self.field.ahead(self.now - self.field.time).elevation(x, y)
+    }
+
+    fn ceiling(&self) -> f64 {
+        self.field.ahead(self.now - self.field.time).ceiling()
     }
 
     fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {

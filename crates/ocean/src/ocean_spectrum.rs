@@ -54,6 +54,43 @@ pub struct CascadeSpectrum {
     pub m0: f64,
 }
 
+/// How far one cascade's waves can move the surface ([`CascadeSpectrum::reach`]): every
+/// field is a filtered sum of the same modes, so each is bounded by the height bound times
+/// its filter's largest gain over the modes that carry energy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CascadeReach {
+    /// Bound on |h|, m: the sum of the modes' amplitudes.
+    pub height: f64,
+    /// Largest ω of a mode with energy, rad/s (the velocities' gain).
+    pub omega: f64,
+    /// Largest |k| of a mode with energy, rad/m (the slopes' gain).
+    pub wave_number: f64,
+}
+
+impl CascadeReach {
+    /// Whether a cascade of this reach, at choppiness λ, is too faint for the surface
+    /// queries to read: it can never add more than [`QUIET_HEIGHT`] of height or horizontal
+    /// displacement, [`QUIET_SPEED`] of particle velocity, or [`QUIET_SLOPE`] of slope,
+    /// anywhere. The queries already err by about as much (see
+    /// [`crate::INVERSION_TOLERANCE`]), and such a cascade would cost a quarter of a
+    /// four-cascade query: the 300 m cascade of the compact sea at U10 = 6 m/s and 5 km of
+    /// fetch, for example, whose waves are longer than that fetch raises (0.65 mm at most).
+    pub fn is_quiet(&self, choppiness: f64) -> bool {
+        let gain = choppiness.abs().max(1.0);
+        self.height * gain <= QUIET_HEIGHT
+            && self.height * gain * self.omega <= QUIET_SPEED
+            && self.height * self.wave_number <= QUIET_SLOPE
+    }
+}
+
+/// Most height or horizontal displacement a quiet cascade can add, m ([`CascadeReach::is_quiet`]).
+pub const QUIET_HEIGHT: f64 = 1e-3;
+/// Most particle velocity a quiet cascade can add, m/s: about what the queries' origin
+/// tolerance already allows on the peak waves of a moderate sea.
+pub const QUIET_SPEED: f64 = 2e-3;
+/// Most slope a quiet cascade can add (0.06°).
+pub const QUIET_SLOPE: f64 = 1e-3;
+
 /// Signed wave-number index of FFT position `m` on an `n` grid.
 fn signed(m: usize, n: usize) -> i64 {
     if m < n / 2 {
@@ -94,6 +131,26 @@ impl CascadeSpectrum {
             }
         }
         s
+    }
+
+    /// The most this cascade's waves can add to the surface anywhere, at any time: its
+    /// height, |h| ≤ Σ_k |h̃(k, t)| ≤ Σ_k |h0(k)| + |h0(−k)| (time-invariant), and the
+    /// other fields from it by their filters' largest gains (see [`CascadeReach`]).
+    pub fn reach(&self) -> CascadeReach {
+        let (mut height, mut omega, mut k) = (0.0f64, 0.0f64, 0.0f64);
+        for i in 0..self.h0.len() {
+            let a = f64::from(self.h0[i].norm()) + f64::from(self.h0_minus_conj[i].norm());
+            if a > 0.0 {
+                height += a;
+                omega = omega.max(self.omega[i]);
+                k = k.max(f64::from(self.kx[i]).hypot(f64::from(self.ky[i])));
+            }
+        }
+        CascadeReach {
+            height,
+            omega,
+            wave_number: k,
+        }
     }
 
     /// Number of stored rows, N/2 + 1.

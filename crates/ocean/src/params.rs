@@ -93,12 +93,13 @@ pub struct OceanParams {
     /// Surface tension σ of eq. (2), N/m. Default 0.074; allowed [0, 1].
     pub surface_tension: f64,
     /// Simulation time between two spectral syntheses when a simulator advances the ocean
-    /// with [`crate::Ocean::step_to`], s. In between, queries extrapolate the surface to the
-    /// query time with the particle velocity (see [`crate::OceanField::ahead`]): an
-    /// elevation error of about ½·(ωτ)²·a for a wave of amplitude a and frequency ω, τ the
-    /// time since the synthesis (under 1.5 % of the amplitude at the peak of the default sea
-    /// with 0.1 s), while the velocity is held. 0 synthesises at every step. Default 0.1;
-    /// allowed [0, 1].
+    /// with [`crate::Ocean::step_to`], s. The sea is synthesised at the multiples of the
+    /// interval, each synthesis serving the half interval either side of it, and queries
+    /// extrapolate the surface to the query time with the particle velocity (see
+    /// [`crate::OceanField::ahead`]): an elevation error of about ½·(ωτ)²·a for a wave of
+    /// amplitude a and frequency ω, |τ| ≤ half the interval the time from the synthesis
+    /// (under 0.4 % of the amplitude at the peak of the default sea with 0.1 s), while the
+    /// velocity is held. 0 synthesises at every step. Default 0.1; allowed [0, 1].
     pub update_interval: f64,
     /// Where the fields are synthesised. Default `cpu`; `gpu` and `auto` need the `gpu`
     /// feature of aeolus-ocean.
@@ -128,6 +129,11 @@ impl Default for OceanParams {
         }
     }
 }
+
+/// The update interval of [`OceanParams::compact`], s: syntheses 0.2 s apart, each serving
+/// 0.1 s either side of it, so that a query extrapolates its fields at most 0.1 s (an
+/// elevation error of ½·(ω·0.1 s)²·a, 1.5 % of the amplitude at the default sea's peak).
+pub const COMPACT_UPDATE_INTERVAL: f64 = 0.2;
 
 /// `value` must be finite and inside `[lo, hi]` (or `(lo, hi]` when `open_lo`).
 fn check_range(
@@ -239,10 +245,15 @@ impl OceanParams {
     /// fetches of 5 and 50 km, where [500, 125, 31.25, 8] m strayed by up to 6.7 %. The
     /// error it adds is measured in `crates/sim/tests/compact_sea.rs`: that variance, and
     /// a vessel's heave, roll and pitch against the default sea.
+    ///
+    /// It is also synthesised half as often ([`COMPACT_UPDATE_INTERVAL`]), which keeps
+    /// the queries as close to their fields as they were when a synthesis served the
+    /// interval after it (at most 0.1 s).
     pub fn compact(self) -> Self {
         Self {
             grid: 64,
             cascade_sizes: vec![300.0, 75.0, 18.75, 4.6875],
+            update_interval: COMPACT_UPDATE_INTERVAL,
             ..self
         }
     }

@@ -66,6 +66,13 @@ pub trait WaterSurface {
         out.extend(points.iter().map(|p| self.sample(p[0], p[1])));
     }
 
+    /// An elevation, m, that no query of this surface exceeds, anywhere: what lets a hull
+    /// skip the queries under vertices that are certainly dry. Default +∞ (no bound), which
+    /// is also what [`FlatWater`] reports: its queries cost less than the skipping.
+    fn ceiling(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Elevation and particle velocity at many points, equal to those of
     /// [`WaterSurface::samples`]; `out` is cleared and receives one value per point.
     fn surface_points(&self, points: &[[f64; 2]], out: &mut Vec<SurfacePoint>) {
@@ -227,7 +234,13 @@ impl OceanField {
     /// of the displacement and height: one stencil per cascade.
     #[inline]
     fn read(&self, x0: [f64; 2]) -> Read {
-        self.read_stencils(self.cascades.iter().map(|c| Stencil::new(c, x0[0], x0[1])))
+        self.read_stencils(self.loud().map(|c| Stencil::new(c, x0[0], x0[1])))
+    }
+
+    /// The cascades the queries read: all but the quiet ones ([`CascadeField::quiet`]).
+    #[inline(always)]
+    fn loud(&self) -> impl Iterator<Item = &CascadeField> {
+        self.cascades.iter().filter(|c| !c.quiet)
     }
 
     /// [`OceanField::read`] through `stencils`, one per cascade in order (made already, or
@@ -235,7 +248,7 @@ impl OceanField {
     #[inline(always)]
     fn read_stencils(&self, stencils: impl Iterator<Item = Stencil>) -> Read {
         let (mut value, mut grad) = ([0.0; LANES], [0.0; 6]);
-        for (c, st) in self.cascades.iter().zip(stencils) {
+        for (c, st) in self.loud().zip(stencils) {
             st.accumulate(&c.nodes, &mut value, &mut grad);
         }
         Read {
@@ -244,10 +257,11 @@ impl OceanField {
         }
     }
 
-    /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m.
+    /// Total horizontal displacement λ·D at the undisplaced (Lagrangian) point x0, m (of the
+    /// cascades the queries read).
     pub fn displacement_at(&self, x0: f64, y0: f64) -> [f64; 2] {
         let mut d = [0.0f64; 2];
-        for c in &self.cascades {
+        for c in self.loud() {
             let s = Stencil::new(c, x0, y0).sample(c.pair(FieldPair::Displacement));
             d[0] += s.re as f64;
             d[1] += s.im as f64;
@@ -388,10 +402,22 @@ fn converged(step: [f64; 2]) -> bool {
 /// along the gradient of the bilinear height: h + ∂h/∂x0·Δx + ∂h/∂y0·Δy, which is the
 /// bilinear height at the origin but for the cross term ∂²h/∂x0∂y0·Δx·Δy and a change of
 /// cell (second order in the step).
+///
+/// A step is followed at most [`INVERSION_TOLERANCE`] far: only the last of
+/// [`MAX_INVERSION_ITERATIONS`], on a folded surface that never converged, is longer, and
+/// a first-order move along it would be no better than none (and would break the bound of
+/// [`OceanField::ceiling`]).
 #[inline(always)]
 fn settle(read: &mut Read, step: [f64; 2]) {
     let g = &read.grad;
-    read.fields[LANE_HEIGHT] += g[4] * step[0] as f32 + g[5] * step[1] as f32;
+    let length2 = step[0] * step[0] + step[1] * step[1];
+    let shrink = if length2 > INVERSION_TOLERANCE * INVERSION_TOLERANCE {
+        INVERSION_TOLERANCE / length2.sqrt()
+    } else {
+        1.0
+    };
+    let (dx, dy) = ((step[0] * shrink) as f32, (step[1] * shrink) as f32);
+    read.fields[LANE_HEIGHT] += g[4] * dx + g[5] * dy;
 }
 
 impl WaterSurface for OceanField {
@@ -409,6 +435,56 @@ impl WaterSurface for OceanField {
 
     fn elevation(&self, x: f64, y: f64) -> f64 {
         self.invert(x, y).1.fields[LANE_HEIGHT] as f64
+    }
+
+    fn ceiling(&self) -> f64 {
+        OceanField::ceiling(self, 0.0)
+    }
+}
+
+impl OceanField {
+    /// An elevation, m, above every elevation the queries of this field extrapolated `lead`
+    /// seconds ahead return (see [`WaterSurface::ceiling`]), from the extremes of each
+    /// cascade's nodes, made with them ([`crate::CascadeField::interleave`]).
+    ///
+    /// Each term bounds one part of what a query adds up:
+    /// - the bilinear height Σ h_c, by Σ max h_c (an interpolation stays inside its
+    ///   corners' range);
+    /// - the settling move along the height gradient, at most [`INVERSION_TOLERANCE`] long,
+    ///   by that times Σ |∇h_c| of the bilinear cells;
+    /// - the extrapolation τ·(v_z − w·∇h), with w = (I + E)⁻¹·v_h and E the bilinear
+    ///   displacement gradient: |w| ≤ [`MAX_SHIFT_GAIN`]·|v_h| as the extrapolation holds
+    ///   it, and ≤ |v_h|/(1 − δ) where ‖E‖ ≤ δ < 1, δ the cascades' cell differences
+    ///   summed.
+    ///
+    /// The quiet cascades, which the queries do not read, are left out. On the compact sea
+    /// of U10 = 6 m/s (`OceanParams::compact`) it is 0.36 m above still water at the fields'
+    /// time (1.7 times the highest crest) and 0.80 m half an interval (0.1 s) away.
+    pub fn ceiling(&self, lead: f64) -> f64 {
+        let (mut height, mut settle, mut vz, mut vh, mut slope) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut e = [0.0f64; 4];
+        for c in self.loud() {
+            let (b, s) = (&c.bound, c.cells_per_metre);
+            height += f64::from(b.height);
+            settle += s * f64::from(b.steps[4]).hypot(f64::from(b.steps[5]));
+            vz += f64::from(b.vertical_speed);
+            let norm = |v: [f32; 2]| f64::from(v[0]).hypot(f64::from(v[1]));
+            vh += norm(b.horizontal_velocity);
+            slope += norm(b.slope);
+            for (e, step) in e.iter_mut().zip(&b.steps) {
+                *e += s * f64::from(*step);
+            }
+        }
+        let delta = e.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let gain = if delta < 1.0 {
+            (1.0 - delta).recip().min(MAX_SHIFT_GAIN)
+        } else {
+            MAX_SHIFT_GAIN
+        };
+        let w = gain * vh;
+        let bound = height + INVERSION_TOLERANCE * settle + lead.abs() * (vz + w * slope);
+        // The queries sum in f32: a few ulps of each term, and a millimetre to spare.
+        bound + 1e-5 * bound.abs() + 1e-3
     }
 }
 
@@ -497,10 +573,10 @@ impl OceanField {
         // dependent reads, and the core's window holds only two or three lanes' worth of
         // them, so without the hints most of the batch's cache misses would wait in turn.
         // The stencils are kept for the first reads (up to STENCIL_CASCADES cascades).
-        let kept = self.cascades.len() <= STENCIL_CASCADES;
+        let kept = self.loud().count() <= STENCIL_CASCADES;
         let mut first = [[Stencil::default(); STENCIL_CASCADES]; BATCH];
         for (x0, first) in x0.iter().zip(&mut first) {
-            for (k, c) in self.cascades.iter().enumerate() {
+            for (k, c) in self.loud().enumerate() {
                 let stencil = Stencil::new(c, x0[0], x0[1]);
                 for corner in stencil.corners {
                     prefetch(&c.nodes[corner]);
@@ -605,7 +681,9 @@ fn jacobian(g: &[f64; 6]) -> f64 {
 /// started at x0 + δ with (I + ∇D)·δ = −τ·v_h, so the elevation there is
 /// h + τ·(v_z − ∇h·(I + ∇D)⁻¹·v_h) to first order in τ — the kinematic free-surface
 /// condition ∂η/∂t = v_z − v_h·∇η in Lagrangian coordinates. Where the surface
-/// nearly folds (J → 0) the inverse is unbounded; there the shift is v_h itself.
+/// nearly folds (J → 0) the inverse is unbounded; there the shift (I + ∇D)⁻¹·v_h is held
+/// to [`MAX_SHIFT_GAIN`] times v_h, which also bounds the extrapolation for
+/// [`OceanField::ceiling`].
 #[inline(always)]
 fn elevation_ahead(f: &[f64; LANES], g: &[f64; 6], lead: f64) -> f64 {
     let h = f[LANE_HEIGHT];
@@ -616,11 +694,24 @@ fn elevation_ahead(f: &[f64; LANES], g: &[f64; 6], lead: f64) -> f64 {
     let [a, b, c, d] = [g[0], g[1], g[2], g[3]];
     let [vx, vy, vz] = [f[LANE_VELOCITY], f[LANE_VELOCITY + 1], f[LANE_VELOCITY + 2]];
     let jacobian = jacobian(g);
-    let (wx, wy) = if jacobian > 0.1 {
+    let (wx, wy) = if jacobian > 0.0 {
         let k = jacobian.recip();
-        (((1.0 + d) * vx - b * vy) * k, ((1.0 + a) * vy - c * vx) * k)
+        let w = (((1.0 + d) * vx - b * vy) * k, ((1.0 + a) * vy - c * vx) * k);
+        let (w2, v2) = (w.0 * w.0 + w.1 * w.1, vx * vx + vy * vy);
+        let most = MAX_SHIFT_GAIN * MAX_SHIFT_GAIN * v2;
+        if w2 > most {
+            let shrink = (most / w2).sqrt();
+            (w.0 * shrink, w.1 * shrink)
+        } else {
+            w
+        }
     } else {
         (vx, vy)
     };
     h + lead * (vz - wx * hx - wy * hy)
 }
+
+/// Most |(I + ∇D)⁻¹·v_h| / |v_h| the extrapolation of [`elevation_ahead`] uses: the gain
+/// of a surface whose horizontal map shrinks lengths by half (J ≈ ¼ for an even squeeze);
+/// only the flanks of nearly folding crests reach it.
+pub(crate) const MAX_SHIFT_GAIN: f64 = 2.0;

@@ -126,14 +126,19 @@ impl CpuSynthesis {
         }
     }
 
-    /// An empty field shaped for `spectrum`, to pass to [`Self::synthesize`].
+    /// An empty field shaped for `spectrum`, to pass to [`Self::synthesize`], its quiet
+    /// cascades marked ([`crate::CascadeField::quiet`]).
     pub fn new_field(spectrum: &OceanSpectrum) -> OceanField {
-        OceanField::new(
+        let mut field = OceanField::new(
             &spectrum.params.cascade_sizes,
             spectrum.params.grid,
             spectrum.params.particle_velocity,
             spectrum.params.stretch,
-        )
+        );
+        for (out, cascade) in field.cascades.iter_mut().zip(&spectrum.cascades) {
+            out.quiet = cascade.reach().is_quiet(spectrum.params.choppiness);
+        }
+        field
     }
 
     /// Writes the fields of `spectrum` at time `t` (s) into `field`.

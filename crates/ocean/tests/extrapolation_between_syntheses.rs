@@ -111,7 +111,7 @@ fn the_default_sea_is_extrapolated_to_second_order_over_the_default_interval() {
 }
 
 #[test]
-fn advance_synthesises_once_per_interval() {
+fn syntheses_are_made_at_the_multiples_of_the_interval_and_serve_either_side() {
     let params = OceanParams {
         grid: 32,
         cascade_sizes: vec![100.0],
@@ -120,11 +120,60 @@ fn advance_synthesises_once_per_interval() {
     };
     let mut ocean = Ocean::new(&params).unwrap();
     let dt = 0.02;
-    let synthesised: Vec<bool> = (1..=10).map(|i| ocean.step_to(i as f64 * dt)).collect();
-    // Steps 5 and 10 (t = 0.1 s and 0.2 s, accumulated in floating point) synthesise.
-    let expected: Vec<bool> = (1..=10).map(|i| i % 5 == 0).collect();
+    let mut synthesised = Vec::new();
+    for i in 1..=10 {
+        let t = i as f64 * dt;
+        synthesised.push(ocean.step_to(t));
+        // Every query is within half an interval of its fields, before or after them.
+        let lead = ocean.now - ocean.field.time;
+        assert!(lead.abs() <= 0.05 + 1e-9, "step {i}: lead {lead}");
+        assert!((ocean.now - t).abs() < 1e-15);
+    }
+    // The sea made at t = 0 serves [−0.05, 0.05) s; the next ones are made at the steps of
+    // t = 0.06 s and 0.16 s (accumulated in floating point), for 0.1 s and 0.2 s.
+    let expected: Vec<bool> = (1..=10).map(|i| i == 3 || i == 8).collect();
     assert_eq!(synthesised, expected);
-    assert!((ocean.field.time - 0.2).abs() < 1e-12 && ocean.now == ocean.field.time);
-    // Going back in time always synthesises.
-    assert!(ocean.step_to(0.05));
+    assert!(
+        (ocean.field.time - 0.2).abs() < 1e-12,
+        "{}",
+        ocean.field.time
+    );
+    // Going back in time synthesises the sea of that time, as it was on the way there:
+    // the same fields, bit for bit.
+    let mut replay = Ocean::new(&params).unwrap();
+    for i in 1..=4 {
+        replay.step_to(i as f64 * dt);
+    }
+    assert!(ocean.step_to(0.08));
+    assert_eq!(ocean.field.time, replay.field.time);
+    for (a, b) in ocean.field.cascades.iter().zip(&replay.field.cascades) {
+        assert_eq!(a.pairs, b.pairs);
+    }
+}
+
+/// Serving the half interval either side of its time, the extrapolation errs less than half
+/// as much at the far ends as fields made at an interval's start would at its end: on the compact sea's 0.2 s,
+/// measured 4.0 cm and 3.1 cm (0.16·Hs) half an interval before and after, against 9.5 cm a
+/// whole interval ahead (and 2.0 cm at the 0.08 s that 0.1 s intervals made at their start
+/// reached). The worst points sit on the shortest waves (0.3 m, ω ≈ 14 rad/s), where ω·τ is
+/// past the Taylor regime and the ratio falls short of the quarter of second order.
+#[test]
+fn centred_syntheses_halve_the_worst_extrapolation_error() {
+    let params = OceanParams {
+        seed: 2,
+        ..OceanParams::default().compact()
+    };
+    let spectrum = OceanSpectrum::new(&params).unwrap();
+    let hs = 4.0 * spectrum.cascades.iter().map(|c| c.m0).sum::<f64>().sqrt();
+    let pts = points(400, 150.0);
+    let interval = params.update_interval;
+    let (start, _) = errors(&spectrum, 12.0, interval, &pts);
+    let (after, _) = errors(&spectrum, 12.0, 0.5 * interval, &pts);
+    let (before, _) = errors(&spectrum, 12.0, -0.5 * interval, &pts);
+    let worst = after.max(before);
+    assert!(
+        worst < 0.5 * start && worst < 0.2 * hs,
+        "worst error {start:e} m a whole interval ahead, {after:e} m and {before:e} m half \
+         an interval after and before (Hs {hs} m)"
+    );
 }

@@ -167,7 +167,7 @@ fn a_stepped_gpu_ocean_reads_back_updates_launched_an_interval_ahead() {
     for step in 1..=30 {
         let t = step as f64 * dt;
         if ocean.step_to(t) {
-            // The update for t was collected, and the next one is already in flight.
+            // The update nearest t was collected, and the next one is already in flight.
             let Engine::Gpu(g) = &ocean.engine else {
                 panic!("not on the GPU")
             };
@@ -180,5 +180,6 @@ fn a_stepped_gpu_ocean_reads_back_updates_launched_an_interval_ahead() {
             checked += 1;
         }
     }
+    // Syntheses at 0.1, 0.2, …, 0.6 s, made at the steps half an interval before them.
     assert_eq!(checked, 6);
 }

@@ -513,13 +513,15 @@ fn set_threads(threads: usize) -> PyResult<()> {
 }
 
 /// The `[sea.waves]` keys of the compact sea (`OceanParams::compact`: 64² grids over four
-/// cascades), as JSON: what the single-vessel environments use unless told otherwise.
+/// cascades, synthesised every 0.2 s), as JSON: what the single-vessel environments use
+/// unless told otherwise.
 #[pyfunction]
 fn compact_sea_json() -> PyResult<String> {
     let p = aeolus_ocean::OceanParams::default().compact();
     serde_json::to_string(&serde_json::json!({
         "grid": p.grid,
         "cascade_sizes": p.cascade_sizes,
+        "update_interval": p.update_interval,
     }))
     .map_err(value_error)
 }

@@ -1,6 +1,7 @@
 //! The compact sea of the single-vessel environments ([`OceanParams::compact`]: 64² grids
-//! over four cascades in place of 256² over three) against the default sea of the same
-//! spectrum: the error it adds, in the surface's variance and in a vessel's motion.
+//! over four cascades in place of 256² over three, synthesised every 0.2 s in place of
+//! 0.1 s) against the default sea of the same spectrum: the error it adds, in the
+//! surface's variance and in a vessel's motion.
 
 use std::path::Path;
 
@@ -96,8 +97,10 @@ fn the_compact_sea_holds_the_spectrum_variance() {
 
 /// A vessel moves in the compact sea as in the default one: over eight seas (seeds) of
 /// 40 s each, its RMS heave, pitch and roll agree within 6 %, 6 % and 15 % (measured:
-/// −1.9 %, +2.2 %, +0.3 %; roll, near the hull's own period, differs most from seed to
-/// seed, single seeds by up to 40 %, hence its wider bound).
+/// −2.1 %, −3.0 %, +0.4 %, with the compact sea's syntheses 0.2 s apart against the
+/// default's 0.1 s; −1.9 %, +2.2 %, +0.3 % when both were 0.1 s apart; roll, near the
+/// hull's own period, differs most from seed to seed, single seeds by up to 40 %, hence
+/// its wider bound).
 #[test]
 fn a_vessel_moves_in_the_compact_sea_as_in_the_default_sea() {
     let full = OceanParams::default();

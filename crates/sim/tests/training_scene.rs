@@ -377,3 +377,29 @@ fn agents_track_only_the_vessels_of_their_own_area_unless_asked() {
     let all = tracked_areas(true);
     assert!(all.iter().any(|(a, b)| a != b), "{all:?}");
 }
+
+/// A reset to the scene's own seed restarts its sea in place (parallel synthesis on the
+/// pool); a reset to another seed and back builds the sea afresh. Both must replay the
+/// same episode bit for bit, as the scene the constructor built does.
+#[test]
+fn a_sea_restarted_in_place_replays_the_sea_built_afresh() {
+    let spec = TrainingSpec {
+        agents_per_area: 1,
+        ..small(4)
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let fresh = rollout(&mut scene, 8);
+    scene.reset(4).unwrap();
+    let restarted = rollout(&mut scene, 8);
+    scene.reset(11).unwrap();
+    scene.reset(4).unwrap();
+    let rebuilt = rollout(&mut scene, 8);
+    assert!(
+        fresh == restarted,
+        "the restarted sea differs from the constructor's"
+    );
+    assert!(
+        fresh == rebuilt,
+        "the rebuilt sea differs from the constructor's"
+    );
+}

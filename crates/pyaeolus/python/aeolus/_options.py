@@ -29,7 +29,8 @@ def check_render_mode(render_mode: str | None, allowed: list[str]) -> str | None
 
 def with_compact_sea(text: str) -> str:
     """The configuration (JSON text) with the compact sea (`OceanParams::compact`: 64²
-    grids over four cascades of 300 to 4.7 m, a twelfth of the default's synthesis) where
+    grids over four cascades of 300 to 4.7 m, a twelfth of the default's synthesis, made
+    every 0.2 s; an `update_interval` of the configuration's own is kept) where
     it has waves and sets neither `grid` nor `cascade_sizes` itself. For scenes of one or
     two vessels, which a 256² sea costs six times their own physics; the error it adds
     (spectral variance, a vessel's motion) is measured in `crates/sim/tests/compact_sea.rs`."""
@@ -37,5 +38,6 @@ def with_compact_sea(text: str) -> str:
     sea = table.setdefault("sea", {"waves": {}})
     waves = sea.get("waves") if isinstance(sea, dict) else None
     if isinstance(waves, dict) and not ({"grid", "cascade_sizes"} & waves.keys()):
-        waves.update(json.loads(compact_sea_json()))
+        for key, value in json.loads(compact_sea_json()).items():
+            waves.setdefault(key, value)
     return json.dumps(table)

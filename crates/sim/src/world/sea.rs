@@ -94,6 +94,13 @@ impl WaterSurface for Sea {
         }
     }
 
+    fn ceiling(&self) -> f64 {
+        match self {
+            Sea::Calm(w) => w.ceiling(),
+            Sea::Waves(o) => o.ceiling(),
+        }
+    }
+
     fn samples(&self, points: &[[f64; 2]], out: &mut Vec<SurfaceSample>) {
         match self {
             Sea::Calm(w) => w.samples(points, out),
