@@ -237,8 +237,8 @@ impl HullForces {
     /// A triangle whose three corners lie above the surface's ceiling is certainly dry: its
     /// aerodynamic force needs no water, so its corners are not sampled unless a triangle
     /// that may be wet shares them (a clipped triangle needs every corner's depth and
-    /// velocity). The deck and upper topsides of a vessel in a moderate sea are about half
-    /// its vertices, and the surface queries are most of the cost of the forces in waves.
+    /// velocity). The deck and upper topsides of a vessel in a moderate sea are about 40 %
+    /// of its vertices, and the surface queries are most of the cost of the forces in waves.
     #[inline]
     fn sample_water(&mut self, mesh: &HullMesh, state: &BodyState, water: &impl WaterSurface) {
         self.world.clear();
@@ -395,7 +395,7 @@ impl<'a> Flow<'a> {
         // heaves or rolls on the spot likewise. The flow speed used here is the largest of
         // the speed through the (mean) water, |U − ū_water|, and |Ω|·L/2, and at least
         // 1 mm/s, below which any drag ∝ |V|² is negligible. The mean is over the
-        // vertices under water, which the flow wets (none: still water).
+        // vertices under water, the water the hull moves through (zero if none is).
         let (sum, wetted) = world
             .iter()
             .zip(water)
