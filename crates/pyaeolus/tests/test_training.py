@@ -76,6 +76,11 @@ def test_the_training_command_logs_checkpoints_exports_and_resumes(tmp_path):
     # A total that is not a whole number of buffers is met, not overshot (102k for 100k).
     assert main(args + ["--total-steps", "600", "--resume"]) == 0
     assert torch.load(out / "checkpoint.pt", weights_only=False)["steps"] == 600
+    # A resumed run keeps the checkpoint's network, whatever --hidden says (here its default).
+    unsized = [a for a in args if a not in ("--hidden", "16")]
+    assert main(unsized + ["--total-steps", "700", "--resume"]) == 0
+    resumed = torch.load(out / "checkpoint.pt", weights_only=False)
+    assert resumed["steps"] == 700 and resumed["config"]["hidden"] == [16, 16]
     # The policy file has the permissions of any file the user makes, not safetensors' 0600.
     umask = os.umask(0)
     os.umask(umask)

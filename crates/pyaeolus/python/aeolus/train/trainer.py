@@ -271,6 +271,16 @@ def _open_run(out: str | None, resume: bool, model, optimiser, rms):
     return writer, steps, updates
 
 
+def _checkpoint_network(out: str | None) -> list[int] | None:
+    """The hidden layer sizes of the network in `out`'s checkpoint, if there is one: a
+    resumed run goes on with that network whatever `--hidden` says."""
+    ckpt = os.path.join(out, "checkpoint.pt") if out else None
+    if ckpt is None or not os.path.exists(ckpt):
+        return None
+    hidden = torch.load(ckpt, weights_only=False).get("config", {}).get("hidden")
+    return [int(h) for h in hidden] if hidden else None
+
+
 def _initial(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     """The network and normalisation to start from: `config.init`'s (see `PPOConfig.init`),
     or fresh ones of `config.hidden`. A policy for another observation length is a
@@ -344,6 +354,10 @@ def train(
     shape = env.single_observation_space.shape
     assert shape is not None
     obs_size = shape[0]
+    resumed = _checkpoint_network(out) if resume else None
+    if resumed is not None:
+        # The checkpoint holds the network: its shape, not the options', and no init.
+        config = dataclasses.replace(config, hidden=resumed, init=None)
     model, rms = _initial(config, obs_size)
     if config.init is not None:
         config = dataclasses.replace(config, hidden=list(model.hidden))
