@@ -3,16 +3,7 @@
 
 use aeolus_ocean::{Ocean, OceanParams, SpectrumKind, WaterSurface};
 
-/// Points over several patches of the largest cascade, in no order.
-fn points(span: f64, count: usize) -> Vec<[f64; 2]> {
-    (0..count)
-        .map(|i| {
-            let a = (i as f64 * 0.618_033_988_75).fract();
-            let b = (i as f64 * 0.754_877_666_2).fract();
-            [span * (a - 0.5), span * (b - 0.5)]
-        })
-        .collect()
-}
+mod common;
 
 /// The highest elevation the batched and the single queries of `ocean` return at `pts`
 /// with the fields extrapolated `lead` seconds.
@@ -55,7 +46,7 @@ fn no_query_rises_above_the_ceiling() {
             .unwrap();
             ocean.synthesize(17.0 + seed as f64);
             let span = params.cascade_sizes[0] * 1.5;
-            let pts = points(span, 6000);
+            let pts = common::scattered(span, 6000);
             let half = 0.5 * params.update_interval;
             for lead in [0.0, -half, -0.5 * half, 0.5 * half, half, 2.0 * half] {
                 let top = highest(&ocean, lead, &pts);
@@ -84,7 +75,7 @@ fn no_query_rises_above_the_ceiling() {
 #[test]
 fn the_ceiling_of_a_moderate_sea_is_near_its_highest_crest() {
     let ocean = Ocean::new(&OceanParams::default().compact()).unwrap();
-    let pts = points(600.0, 20_000);
+    let pts = common::scattered(600.0, 20_000);
     let top = highest(&ocean, 0.0, &pts);
     let ceiling = ocean.field.ceiling(0.0);
     assert!(

@@ -6,15 +6,7 @@ use aeolus_ocean::{
     Ocean, OceanParams, OceanSpectrum, QUIET_HEIGHT, QUIET_SPEED, SurfacePoint, WaterSurface,
 };
 
-fn points(span: f64, count: usize) -> Vec<[f64; 2]> {
-    (0..count)
-        .map(|i| {
-            let a = (i as f64 * 0.618_033_988_75).fract();
-            let b = (i as f64 * 0.754_877_666_2).fract();
-            [span * (a - 0.5), span * (b - 0.5)]
-        })
-        .collect()
-}
+mod common;
 
 /// The reach bounds every node the synthesis makes: |h| of a cascade never exceeds the sum
 /// of its modes' amplitudes.
@@ -99,7 +91,7 @@ fn leaving_quiet_cascades_out_changes_the_queries_less_than_their_tolerance() {
     for c in &mut every.cascades {
         c.quiet = false;
     }
-    let pts = points(400.0, 5000);
+    let pts = common::scattered(400.0, 5000);
     let reversed: Vec<[f64; 2]> = pts.iter().rev().copied().collect();
     let (mut lean, mut full, mut back) = (Vec::new(), Vec::new(), Vec::new());
     for lead in [0.0, -0.1, 0.08] {
