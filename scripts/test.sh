@@ -93,17 +93,19 @@ set +e
 stub_status=$?
 set -e
 
-step "python: the package holds to its Python 3.10 floor (mypy --python-version 3.10, vermin)"
-# This machine has one CPython (3.11); the wheel is abi3 (cp310-abi3). mypy checks the
-# package against 3.10's standard library and typing, vermin every construct and module
-# against 3.10 (e.g. an unguarded `import tomllib` fails it).
+step "python: the package holds to its Python 3.11 floor (mypy --python-version 3.11, vermin)"
+# The floor is 3.11 (3.10 reached its end of life in October 2026), the CPython of Debian
+# bookworm, so the tests below run on it where the machine's python3 is that one (they
+# say which they ran on). The wheel is abi3 (cp311-abi3): mypy checks the package against
+# 3.11's standard library and typing, vermin every construct and module against 3.11, for
+# the newer interpreters a machine may have instead.
 set +e
-(cd target && "$OLDPWD/$venv/bin/python" -m mypy --python-version 3.10 --ignore-missing-imports -p aeolus) \
-    && "$venv/bin/vermin" --target=3.10- --violations --eval-annotations --no-tips crates/pyaeolus/python/aeolus
+(cd target && "$OLDPWD/$venv/bin/python" -m mypy --python-version 3.11 --ignore-missing-imports -p aeolus) \
+    && "$venv/bin/vermin" --target=3.11- --violations --eval-annotations --no-tips crates/pyaeolus/python/aeolus
 floor_status=$?
 set -e
 
-step "python: pytest"
+step "python: pytest on $("$venv/bin/python" -c 'import platform; print("CPython", platform.python_version())')"
 log=$(mktemp)
 set +e
 # From outside the source tree, so that the installed package is what is imported.
@@ -129,7 +131,7 @@ if [ "$stub_status" -ne 0 ]; then
     exit "$stub_status"
 fi
 if [ "$floor_status" -ne 0 ]; then
-    echo "the Python package needs more than its floor, Python 3.10 (mypy or vermin above)"
+    echo "the Python package needs more than its floor, Python 3.11 (mypy or vermin above)"
     exit "$floor_status"
 fi
 exit "$py_status"

@@ -237,7 +237,7 @@ impl HullForces {
     /// A triangle whose three corners lie above the surface's ceiling is certainly dry: its
     /// aerodynamic force needs no water, so its corners are not sampled unless a triangle
     /// that may be wet shares them (a clipped triangle needs every corner's depth and
-    /// velocity). The deck and upper topsides of a vessel in a moderate sea are about 40 %
+    /// velocity). The deck and upper topsides of a vessel in a moderate sea are 40 to 50 %
     /// of its vertices, and the surface queries are most of the cost of the forces in waves.
     #[inline]
     fn sample_water(&mut self, mesh: &HullMesh, state: &BodyState, water: &impl WaterSurface) {

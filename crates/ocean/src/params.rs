@@ -234,17 +234,23 @@ impl OceanParams {
         Ok(())
     }
 
-    /// The same sea on a grid sized for one small vessel: N = 64 with four cascades of
-    /// 300, 75, 18.75 and 4.6875 m (each the smallest the band rule allows below the last),
-    /// in place of 256² over 500, 85 and 16 m, at about a twelfth of the synthesis. The
-    /// band edges keep their sampling (four grid points per wavelength at each cascade's
-    /// cut-off), the shortest wave is 0.3 m (a hull of 0.4 m triangles, the motorboat's,
-    /// resolves 0.8 m), the longest 300 m. What is coarser is the wave-number step: 16
-    /// radial samples per band instead of 64. This layout was chosen because its discrete
-    /// variance stays within 2 % of the continuous spectrum's from U10 = 4 to 20 m/s at
-    /// fetches of 5 and 50 km, where [500, 125, 31.25, 8] m strayed by up to 6.7 %. The
-    /// error it adds is measured in `crates/sim/tests/compact_sea.rs`: that variance, and
-    /// a vessel's heave, roll and pitch against the default sea.
+    /// The same sea on a grid sized for one small vessel: N = 64 with three cascades of
+    /// 300, 75 and 18.75 m (each the smallest the band rule allows below the last), in
+    /// place of 256² over 500, 85 and 16 m, at about a sixteenth of the synthesis. The band
+    /// edges keep their sampling (four grid points per wavelength at each cascade's
+    /// cut-off); the waves run from 1.17 m (k < 5.36 rad/m, a seventh of the motorboat's
+    /// 8 m, whose 0.4 m triangles resolve 0.8 m) to 300 m. What is coarser is the
+    /// wave-number step: 16 radial samples per band instead of 64.
+    ///
+    /// The waves it leaves out, shorter than 1.17 m, hold 3.5 % of the variance of the
+    /// default sea (U10 = 6 m/s, F = 5 km), 6 % of a light breeze's at that fetch (U10 =
+    /// 4 m/s, whose peak is a 4.5 m wave) and under 1.5 % from U10 = 12 m/s; over the band
+    /// it holds, its discrete variance is within 2 % of the continuous spectrum's from
+    /// U10 = 4 to 20 m/s at fetches of 5 and 50 km. A fourth cascade of 4.69 m, down to
+    /// 0.29 m waves, moved a vessel's RMS heave, pitch and roll by under 2 % and cost a
+    /// fifth of the single env's time in waves (measured: 1,720 against 2,100 decisions
+    /// per second). The error is measured in `crates/sim/tests/compact_sea.rs`: that
+    /// variance, and a vessel's heave, roll and pitch against the default sea.
     ///
     /// It is also synthesised half as often ([`COMPACT_UPDATE_INTERVAL`]), which keeps
     /// the queries as close to their fields as they were when a synthesis served the
@@ -252,7 +258,7 @@ impl OceanParams {
     pub fn compact(self) -> Self {
         Self {
             grid: 64,
-            cascade_sizes: vec![300.0, 75.0, 18.75, 4.6875],
+            cascade_sizes: vec![300.0, 75.0, 18.75],
             update_interval: COMPACT_UPDATE_INTERVAL,
             ..self
         }

@@ -458,8 +458,8 @@ impl OceanField {
     ///   summed.
     ///
     /// The quiet cascades, which the queries do not read, are left out. On the compact sea
-    /// of U10 = 6 m/s (`OceanParams::compact`) it is 0.36 m above still water at the fields'
-    /// time (1.7 times the highest crest) and 0.80 m half an interval (0.1 s) away.
+    /// of U10 = 6 m/s (`OceanParams::compact`) it is 0.30 m above still water at the fields'
+    /// time (1.4 times the highest crest) and 0.55 m half an interval (0.1 s) away.
     pub fn ceiling(&self, lead: f64) -> f64 {
         let (mut height, mut settle, mut vz, mut vh, mut slope) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let mut e = [0.0f64; 4];

@@ -69,7 +69,8 @@ fn no_query_rises_above_the_ceiling() {
 }
 
 /// The bound is of use: on the compact sea of the single-vessel environments it lies
-/// within twice the highest crest at the fields' own time (measured 1.7×), which leaves a
+/// within twice the highest crest at the fields' own time (measured 1.4×: 0.30 m over a
+/// 0.22 m crest), which leaves a
 /// planing hull's deck and upper topsides above it
 /// (`crates/hull/tests/dry_vertices_are_not_sampled.rs`).
 #[test]
@@ -78,13 +79,14 @@ fn the_ceiling_of_a_moderate_sea_is_near_its_highest_crest() {
     let pts = common::scattered(600.0, 20_000);
     let top = highest(&ocean, 0.0, &pts);
     let ceiling = ocean.field.ceiling(0.0);
+    let later = ocean.field.ceiling(0.5 * ocean.params().update_interval);
+    println!("highest crest {top} m, ceiling {ceiling} m, {later} m half an interval away");
     assert!(
         top < ceiling && ceiling < 2.0 * top,
         "highest crest {top} m, ceiling {ceiling} m"
     );
-    // Half an interval away the bound of the extrapolation has grown (measured 0.80 m,
-    // 3.7 times the crest): still under the motorboat's deck, 0.9 m above still water.
-    let later = ocean.field.ceiling(0.5 * ocean.params().update_interval);
+    // Half an interval away the bound of the extrapolation has grown (measured 0.55 m,
+    // 2.5 times the crest): still under the motorboat's deck, 0.9 m above still water.
     assert!(
         later > ceiling && later < 4.0 * top,
         "{later} m, crest {top} m"

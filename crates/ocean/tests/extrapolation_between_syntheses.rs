@@ -152,11 +152,11 @@ fn syntheses_are_made_at_the_multiples_of_the_interval_and_serve_either_side() {
 }
 
 /// Serving the half interval either side of its time, the extrapolation errs less than half
-/// as much at the far ends as fields made at an interval's start would at its end: on the compact sea's 0.2 s,
-/// measured 4.0 cm and 3.1 cm (0.16·Hs) half an interval before and after, against 9.5 cm a
-/// whole interval ahead (and 2.0 cm at the 0.08 s that 0.1 s intervals made at their start
-/// reached). The worst points sit on the shortest waves (0.3 m, ω ≈ 14 rad/s), where ω·τ is
-/// past the Taylor regime and the ratio falls short of the quarter of second order.
+/// as much at the far ends as fields made at an interval's start would at its end: on the
+/// compact sea's 0.2 s, measured 2.1 cm and 2.2 cm (0.09·Hs) half an interval after and
+/// before, against 7.8 cm a whole interval ahead. The worst points sit on the shortest
+/// waves (1.17 m, ω ≈ 7.3 rad/s), where ω·τ nears the end of the Taylor regime and the
+/// ratio falls short of the quarter of second order.
 #[test]
 fn centred_syntheses_halve_the_worst_extrapolation_error() {
     let params = OceanParams {
@@ -171,6 +171,9 @@ fn centred_syntheses_halve_the_worst_extrapolation_error() {
     let (after, _) = errors(&spectrum, 12.0, 0.5 * interval, &pts);
     let (before, _) = errors(&spectrum, 12.0, -0.5 * interval, &pts);
     let worst = after.max(before);
+    println!(
+        "worst error {start} m a whole interval ahead, {after} m and {before} m half an interval after and before (Hs {hs} m)"
+    );
     assert!(
         worst < 0.5 * start && worst < 0.2 * hs,
         "worst error {start:e} m a whole interval ahead, {after:e} m and {before:e} m half \

@@ -52,8 +52,8 @@ fn the_long_cascade_of_a_short_fetch_is_quiet() {
             .map(|c| c.quiet)
             .collect()
     };
-    assert_eq!(quiet(6.0), [true, false, false, false]);
-    assert_eq!(quiet(12.0), [false; 4]);
+    assert_eq!(quiet(6.0), [true, false, false]);
+    assert_eq!(quiet(12.0), [false; 3]);
     let spectrum = OceanSpectrum::new(&OceanParams::default().compact()).unwrap();
     let reach = spectrum.cascades[0].reach();
     assert!(

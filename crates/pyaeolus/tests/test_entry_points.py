@@ -2,7 +2,9 @@
 `render_mode="rgb_array"`), `gymnasium.make_vec`'s vector entry point, Gymnasium's vector
 wrappers in both autoreset modes, and the wheel's stable ABI."""
 
+import importlib.metadata
 import json
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -108,7 +110,7 @@ def test_the_single_env_uses_the_compact_sea_unless_told_otherwise():
     def sea(env):
         return json.loads(env.unwrapped.scene.config_json())["sea"]
 
-    assert sea(gym.make("aeolus/Waypoint-v0"))["waves"]["cascade_sizes"] == [300.0, 75.0, 18.75, 4.6875]
+    assert sea(gym.make("aeolus/Waypoint-v0"))["waves"]["cascade_sizes"] == [300.0, 75.0, 18.75]
     assert sea(gym.make("aeolus/Waypoint-v0", sea={"waves": {"grid": 256}}))["waves"]["grid"] == 256
     assert "calm" in sea(gym.make("aeolus/Waypoint-v0", sea={"calm": {}}))
     # A whole-scene VecEnv keeps the default sea.
@@ -163,6 +165,12 @@ def test_both_autoreset_modes_give_the_same_episodes():
     assert bad.value.key == "autoreset_mode"
 
 
-def test_the_extension_is_built_for_the_stable_abi():
-    # One wheel (cp310-abi3) for every CPython from the 3.10 floor on.
+def test_the_extension_is_built_for_the_stable_abi_from_the_floor():
+    # One wheel (cp311-abi3) for every CPython from the 3.11 floor on: the wheel's tag and
+    # the package's Requires-Python name the same floor, and this interpreter meets it.
     assert aeolus._aeolus.__file__.endswith(".abi3.so")
+    dist = importlib.metadata.distribution("aeolus-usv")
+    assert dist.metadata["Requires-Python"] == ">=3.11"
+    tags = [line.split(": ", 1)[1] for line in (dist.read_text("WHEEL") or "").splitlines() if line.startswith("Tag: ")]
+    assert tags and all(t.startswith("cp311-abi3-") for t in tags), tags
+    assert sys.version_info >= (3, 11)

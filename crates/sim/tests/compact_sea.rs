@@ -1,11 +1,11 @@
 //! The compact sea of the single-vessel environments ([`OceanParams::compact`]: 64² grids
-//! over four cascades in place of 256² over three, synthesised every 0.2 s in place of
+//! over three cascades of 300, 75 and 18.75 m in place of 256² over 500, 85 and 16 m, synthesised every 0.2 s in place of
 //! 0.1 s) against the default sea of the same spectrum: the error it adds, in the
 //! surface's variance and in a vessel's motion.
 
 use std::path::Path;
 
-use aeolus_ocean::{OceanParams, OceanSpectrum};
+use aeolus_ocean::{Dispersion, OceanParams, OceanSpectrum, Spectrum, cascade_bands};
 use aeolus_sim::training::{TrainingScene, TrainingSpec};
 use aeolus_sim::world::SeaSpec;
 use glam::EulerRot;
@@ -62,11 +62,34 @@ fn motion_rms(params: &OceanParams, seed: u64, seconds: f64) -> [f64; 3] {
     out
 }
 
-/// The compact sea holds the spectrum's variance as the default one does: both
-/// discretisations are within 2 % of the continuous spectrum's m0 from a light breeze to a
-/// gale, at short and long fetch (measured: default −0.5 to +0.2 %, compact −0.4 to +1.6 %).
+/// ∫ S(ω) dω of `spectrum` below `omega_c`, m²: Simpson's rule in u = ln(ω/ω_p) from
+/// ω_p/10 (below, the spectrum's exponential factor is < e^−12000), independent of the
+/// crate's discretisation.
+fn m0_below(spectrum: &Spectrum, omega_c: f64) -> f64 {
+    let (lo, hi) = (0.1f64.ln(), (omega_c / spectrum.omega_p).ln());
+    let n = 4000;
+    let h = (hi - lo) / n as f64;
+    let f = |u: f64| {
+        let w = spectrum.omega_p * u.exp();
+        spectrum.density(w) * w
+    };
+    let mut sum = f(lo) + f(hi);
+    for i in 1..n {
+        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(lo + i as f64 * h);
+    }
+    sum * h / 3.0
+}
+
+/// The compact sea holds the spectrum's variance over the band of wave numbers it holds as
+/// the default one does over its own: both discretisations are within 2 % of the
+/// continuous spectrum's ∫ S dω up to their last band's k_max, from a light breeze to a
+/// gale, at short and long fetch (measured: default −0.14 to +0.20 %, compact −0.22 to
+/// +1.60 %). The waves the compact sea leaves out, shorter than 1.17 m, hold under 7 % of
+/// the variance of the lightest sea (U10 = 4 m/s, F = 5 km, a peak of 4.5 m waves;
+/// measured 6.0 %), under 4 % of the default sea's (3.5 %) and under 1.5 % from U10 =
+/// 12 m/s (1.4 % and less): what `OceanParams::compact` documents.
 #[test]
-fn the_compact_sea_holds_the_spectrum_variance() {
+fn the_compact_sea_holds_the_spectrum_variance_of_its_band() {
     for (wind_speed, fetch) in [
         (4.0, 5e3),
         (6.0, 5e3),
@@ -83,22 +106,52 @@ fn the_compact_sea_holds_the_spectrum_variance() {
         };
         let compact = full.clone().compact();
         compact.validate().unwrap();
-        let continuous = OceanSpectrum::new(&full).unwrap().spectrum.m0();
-        for params in [&full, &compact] {
+        let spectrum = Spectrum::from_params(&full);
+        let dispersion = Dispersion::new(
+            full.gravity,
+            full.depth,
+            full.surface_tension,
+            full.water_density,
+        );
+        let whole = spectrum.m0();
+        let mut held = [0.0; 2];
+        for (params, held) in [&full, &compact].into_iter().zip(&mut held) {
+            let k_max = cascade_bands(params).last().unwrap().k_max;
+            let band = m0_below(&spectrum, dispersion.omega(k_max));
             let m0 = OceanSpectrum::new(params).unwrap().m0_discrete();
+            println!(
+                "U10 {wind_speed}, F {fetch}, N {}: discrete {:+.2} % of the band below \
+                 k = {k_max:.2} rad/m, which holds {:.2} % of the variance",
+                params.grid,
+                100.0 * (m0 / band - 1.0),
+                100.0 * band / whole
+            );
             assert!(
-                (m0 / continuous - 1.0).abs() < 0.02,
-                "U10 {wind_speed}, F {fetch}, grid {}: m0 {m0} against {continuous}",
+                (m0 / band - 1.0).abs() < 0.02,
+                "U10 {wind_speed}, F {fetch}, grid {}: m0 {m0} against {band} below k {k_max}",
                 params.grid
             );
+            *held = band / whole;
         }
+        let left_out = 1.0 - held[1];
+        let bound = if wind_speed < 6.0 && fetch < 1e4 {
+            0.07
+        } else if wind_speed < 12.0 {
+            0.04
+        } else {
+            0.015
+        };
+        assert!(
+            left_out < bound,
+            "U10 {wind_speed}, F {fetch}: the compact sea leaves out {left_out} of the variance"
+        );
     }
 }
 
 /// A vessel moves in the compact sea as in the default one: over eight seas (seeds) of
 /// 40 s each, its RMS heave, pitch and roll agree within 6 %, 6 % and 15 % (measured:
-/// −2.1 %, −3.0 %, +0.4 %, with the compact sea's syntheses 0.2 s apart against the
-/// default's 0.1 s; −1.9 %, +2.2 %, +0.3 % when both were 0.1 s apart; roll, near the
+/// −2.6 %, −1.7 %, −1.4 %; with a fourth cascade of 4.69 m, −2.1 %, −3.0 %, +0.4 %, and
+/// −1.9 %, +2.2 %, +0.3 % when its syntheses were 0.1 s apart as the default's; roll, near the
 /// hull's own period, differs most from seed to seed, single seeds by up to 40 %, hence
 /// its wider bound).
 #[test]

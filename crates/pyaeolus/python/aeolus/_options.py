@@ -29,7 +29,7 @@ def check_render_mode(render_mode: str | None, allowed: list[str]) -> str | None
 
 def with_compact_sea(text: str) -> str:
     """The configuration (JSON text) with the compact sea (`OceanParams::compact`: 64²
-    grids over four cascades of 300 to 4.7 m, a twelfth of the default's synthesis, made
+    grids over three cascades of 300 to 18.75 m, a sixteenth of the default's synthesis, made
     every 0.2 s; an `update_interval` of the configuration's own is kept) where
     it has waves and sets neither `grid` nor `cascade_sizes` itself. For scenes of one or
     two vessels, which a 256² sea costs six times their own physics; the error it adds

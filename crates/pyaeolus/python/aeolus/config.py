@@ -7,12 +7,7 @@ from __future__ import annotations
 import json
 import os
 import math
-import sys
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10: the same parser, as a package
-    import tomli as tomllib
+import tomllib
 from typing import Any, Mapping
 
 from ._aeolus import ConfigError

@@ -7,12 +7,8 @@ import argparse
 import dataclasses
 import json
 import sys
+import tomllib
 from typing import Any
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10: the same parser, as a package
-    import tomli as tomllib
 
 from .._aeolus import ConfigError
 
