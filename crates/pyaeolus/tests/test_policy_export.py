@@ -47,9 +47,13 @@ def test_a_policy_of_another_shape_is_refused(tmp_path):
         aeolus.Policy(str(tmp_path / "missing.safetensors"))
 
 
-def test_a_loaded_policy_is_a_callable_that_the_benchmark_runs_natively(tmp_path):
-    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
+@pytest.mark.parametrize("observation", [{}, {"own_motion": True, "track_range": True}])
+def test_a_loaded_policy_is_a_callable_that_the_benchmark_runs_natively(tmp_path, observation):
+    # Also with the observation's options that are not the paper's: the policy file
+    # records them, and the benchmark's own ship observes as the policy was trained.
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False, observation=observation)
     obs_size = env.single_observation_space.shape[0]
+    assert obs_size == 285 + (3 + 8 if observation else 0)
     torch.manual_seed(0)
     model = ActorCritic(obs_size, 2, [16])
     with torch.no_grad():

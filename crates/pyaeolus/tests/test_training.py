@@ -107,7 +107,19 @@ def test_the_help_shows_every_default_and_needs_no_torch():
     assert "aeolus-usv[train]" in run.stderr and "Traceback" not in run.stderr, run.stderr
 
 
-@pytest.mark.parametrize("name", ["easy.toml", "waypoints.toml", "colav.toml", "colav_traffic.toml"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "easy.toml",
+        "waypoints.toml",
+        "colav.toml",
+        "colav_traffic.toml",
+        "colav_steady.toml",
+        "own_motion/waypoints.toml",
+        "own_motion/colav.toml",
+        "own_motion/traffic.toml",
+    ],
+)
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
     from aeolus.train.cli import recipe
     from aeolus.train.trainer import PPOConfig

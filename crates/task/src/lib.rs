@@ -35,8 +35,8 @@ pub mod shaping;
 
 pub use error::ParamError;
 pub use observation::{
-    LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, Slice, observe,
-    signed_angle,
+    LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, Slice, YAW_RATE_SCALE,
+    observe, signed_angle,
 };
 pub use outcome::{EpisodeStatus, Outcome, outcome, terminal_reward};
 pub use reward::{RewardInput, RewardParams, RewardTerms, step_reward};

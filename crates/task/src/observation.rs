@@ -21,9 +21,29 @@ pub struct ObservationSpec {
     pub max_tracks: usize,
     /// Upper clamp of a track's distance ratio d_v/d_WP^{τ(0)}. Default 10.
     pub max_distance_ratio: f64,
-    /// Clamp of the speed ratios v_i/U_max and v_o/U_max (both signs). Default 5.
+    /// Clamp of the speed ratios v_i/U_max and v_o/U_max (both signs), and of the own
+    /// vessel's surge and sway ratios of `own_motion`. Default 5.
     pub max_speed_ratio: f64,
+    /// Not the paper's: append `o_own`, the own vessel's motion — surge and sway over
+    /// ground over U_max (heading frame: forward, to port) and the yaw rate over
+    /// [`YAW_RATE_SCALE`] (counterclockwise), clamped to ±`max_speed_ratio` and ±1. The
+    /// paper's observation holds no own speed, and a network without memory then cannot
+    /// tell the relative motion of a target (its closest point of approach) from its
+    /// track: only the target's own velocity is observed. Default false.
+    pub own_motion: bool,
+    /// Not the paper's: append `o_d.range`, each track slot's distance over `range_scale`,
+    /// clamped to [0, 1] (empty slots 1). The paper's d_v is a ratio to the episode's
+    /// initial waypoint distance, which the observation does not hold, so the range in
+    /// metres, where the rules' distances (a late range, a closest approach) are set, is
+    /// not observable. Default false.
+    pub track_range: bool,
+    /// The range at which `o_d.range` is whole, m. Default 500; allowed [1, 10⁵].
+    pub range_scale: f64,
 }
+
+/// The yaw rate at which the `own_motion` yaw value is whole, rad/s: well above a
+/// motorboat's hardest turn (about 0.5 rad/s).
+pub const YAW_RATE_SCALE: f64 = 1.0;
 
 impl Default for ObservationSpec {
     fn default() -> Self {
@@ -31,6 +51,9 @@ impl Default for ObservationSpec {
             max_tracks: 8,
             max_distance_ratio: 10.0,
             max_speed_ratio: 5.0,
+            own_motion: false,
+            track_range: false,
+            range_scale: 500.0,
         }
     }
 }
@@ -54,7 +77,8 @@ impl ObservationSpec {
             1e3,
             "",
         )?;
-        check(key("max_speed_ratio"), self.max_speed_ratio, 0.1, 1e3, "")
+        check(key("max_speed_ratio"), self.max_speed_ratio, 0.1, 1e3, "")?;
+        check(key("range_scale"), self.range_scale, 1.0, 1e5, " m")
     }
 
     /// The fill of an empty track slot: the largest distance ratio, dead ahead, at rest —
@@ -147,6 +171,27 @@ impl ObservationLayout {
              ∈ [−1, 1] (positive to port), v_i/U_max and v_o/U_max ∈ [−max_speed_ratio, \
              max_speed_ratio]; empty slots [max_distance_ratio, 0, 0, 0] (eq. 45, 47)",
         );
+        if spec.own_motion {
+            push(
+                "o_own",
+                3,
+                -sr.max(1.0),
+                sr.max(1.0),
+                "own surge and sway over ground / U_max (forward, to port) ∈ \
+                 [−max_speed_ratio, max_speed_ratio], yaw rate / YAW_RATE_SCALE ∈ [−1, 1] \
+                 (counterclockwise); not the paper's (observation.own_motion)",
+            );
+        }
+        if spec.track_range {
+            push(
+                "o_d.range",
+                spec.max_tracks,
+                0.0,
+                1.0,
+                "per track slot of o_d, its distance / range_scale ∈ [0, 1], empty slots 1; \
+                 not the paper's (observation.track_range)",
+            );
+        }
         Self {
             version: LAYOUT_VERSION,
             len: at,
@@ -175,6 +220,10 @@ impl ObservationLayout {
                         0 => (0.0, spec.max_distance_ratio as f32),
                         1 => (-1.0, 1.0),
                         _ => (-spec.max_speed_ratio as f32, spec.max_speed_ratio as f32),
+                    },
+                    "o_own" => match k {
+                        0 | 1 => (-spec.max_speed_ratio as f32, spec.max_speed_ratio as f32),
+                        _ => (-1.0, 1.0),
                     },
                     _ => (s.low, s.high),
                 };
@@ -205,6 +254,10 @@ pub struct ObservationInput<'a> {
     pub tracks: &'a [Track],
     /// U_max, m/s.
     pub max_speed: f64,
+    /// Velocity over ground of the centre of gravity (horizontal), m/s (`own_motion`).
+    pub velocity: DVec2,
+    /// Yaw rate, rad/s counterclockwise (`own_motion`).
+    pub yaw_rate: f64,
 }
 
 /// The signed angle from `forward` to `to`, rad counterclockwise, in (−π, π].
@@ -257,5 +310,21 @@ pub fn observe(input: &ObservationInput<'_>, spec: &ObservationSpec, out: &mut [
         };
         out[at..at + 4].copy_from_slice(&values);
         at += 4;
+    }
+    if spec.own_motion {
+        let u = input.max_speed.max(1e-6);
+        out[at..at + 3].copy_from_slice(&[
+            (input.velocity.dot(input.forward) / u).clamp(-sr, sr) as f32,
+            (input.velocity.dot(input.forward.perp()) / u).clamp(-sr, sr) as f32,
+            (input.yaw_rate / YAW_RATE_SCALE).clamp(-1.0, 1.0) as f32,
+        ]);
+        at += 3;
+    }
+    if spec.track_range {
+        for slot in 0..spec.max_tracks {
+            out[at + slot] = order.get(slot).map_or(1.0, |t| {
+                (t.distance / spec.range_scale).clamp(0.0, 1.0) as f32
+            });
+        }
     }
 }

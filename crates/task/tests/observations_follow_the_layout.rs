@@ -1,7 +1,9 @@
 //! The observation vector of eq. (42)-(47) against its exported layout.
 
 use aeolus_sensors::{SonarReturn, SonarSpec, Track};
-use aeolus_task::{LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, observe};
+use aeolus_task::{
+    LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, YAW_RATE_SCALE, observe,
+};
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 
@@ -64,6 +66,8 @@ fn the_waypoint_feature_is_the_signed_heading_error_and_the_distance_ratio() {
         sonar: &rays,
         tracks: &[],
         max_speed: 25.0,
+        velocity: DVec2::ZERO,
+        yaw_rate: 0.0,
     };
     observe(&input, &spec, &mut out);
     assert_eq!(out[0], 1.0);
@@ -99,6 +103,8 @@ fn tracks_come_nearest_first_and_empty_slots_are_filled() {
         sonar: &rays,
         tracks: &tracks,
         max_speed: 25.0,
+        velocity: DVec2::ZERO,
+        yaw_rate: 0.0,
     };
     let mut out = vec![0.0; layout.len];
     observe(&input, &spec, &mut out);
@@ -115,14 +121,84 @@ fn tracks_come_nearest_first_and_empty_slots_are_filled() {
     assert_eq!(&o_d[8..12], spec.empty_track());
 }
 
+/// The options that are not the paper's append their slices after o_D, which keeps its
+/// place: the own motion in the heading frame (a vessel heading north that moves north-east
+/// has equal surge and starboard sway) and the tracks' ranges in metres, in o_D's order.
+#[test]
+fn own_motion_and_track_ranges_follow_o_d() {
+    let spec = ObservationSpec {
+        max_tracks: 3,
+        own_motion: true,
+        track_range: true,
+        range_scale: 400.0,
+        ..ObservationSpec::default()
+    };
+    let s = SonarSpec::default();
+    let rays = sonar(&s, 5);
+    let layout = ObservationLayout::new(s.rays, &spec);
+    let paper = ObservationLayout::new(
+        s.rays,
+        &ObservationSpec {
+            max_tracks: 3,
+            ..ObservationSpec::default()
+        },
+    );
+    assert_eq!(layout.len, paper.len + 3 + 3);
+    assert_eq!(&layout.slices[..paper.slices.len()], &paper.slices[..]);
+    let names: Vec<&str> = layout.slices.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(&names[5..], ["o_own", "o_d.range"]);
+    let tracks = [track(7, 300.0, 0.5), track(2, 120.0, -1.0)];
+    // Heading north at 10 m/s north-east over ground (7.07 m/s ahead, 7.07 m/s to
+    // starboard), turning to starboard at 0.2 rad/s.
+    let input = ObservationInput {
+        collision: false,
+        forward: DVec2::Y,
+        position: DVec2::ZERO,
+        waypoint: DVec2::new(0.0, 200.0),
+        initial_distance: 200.0,
+        sonar: &rays,
+        tracks: &tracks,
+        max_speed: 25.0,
+        velocity: 10.0 * DVec2::new(1.0, 1.0).normalize(),
+        yaw_rate: -0.2,
+    };
+    let mut out = vec![f32::NAN; layout.len];
+    observe(&input, &spec, &mut out);
+    let mut paper_out = vec![f32::NAN; paper.len];
+    observe(
+        &input,
+        &ObservationSpec {
+            max_tracks: 3,
+            ..ObservationSpec::default()
+        },
+        &mut paper_out,
+    );
+    assert_eq!(&out[..paper.len], &paper_out[..]);
+    let own = &out[layout.slice("o_own").unwrap().start..][..3];
+    let along = (10.0 / 2f64.sqrt() / 25.0) as f32;
+    assert!(
+        (own[0] - along).abs() < 1e-6 && (own[1] + along).abs() < 1e-6,
+        "{own:?}"
+    );
+    assert!((own[2] - (-0.2 / YAW_RATE_SCALE) as f32).abs() < 1e-7);
+    let range = &out[layout.slice("o_d.range").unwrap().start..][..3];
+    assert_eq!(range, [0.3, 0.75, 1.0]);
+}
+
 proptest! {
     #[test]
     fn every_value_lies_inside_the_declared_bounds(
         heading in -7.0f64..7.0, px in -1e3f64..1e3, py in -1e3f64..1e3,
         wx in -1e3f64..1e3, wy in -1e3f64..1e3, d0 in 0.0f64..2e3,
         d in 0.0f64..1e4, bearing in -3.1f64..3.1, collision: bool,
+        vx in -200.0f64..200.0, vy in -200.0f64..200.0, yaw_rate in -5.0f64..5.0,
+        extended: bool,
     ) {
-        let spec = ObservationSpec::default();
+        let spec = ObservationSpec {
+            own_motion: extended,
+            track_range: extended,
+            ..ObservationSpec::default()
+        };
         let s = SonarSpec::default();
         let rays = sonar(&s, 3);
         let layout = ObservationLayout::new(s.rays, &spec);
@@ -137,6 +213,8 @@ proptest! {
             sonar: &rays,
             tracks: &tracks,
             max_speed: 25.0,
+            velocity: DVec2::new(vx, vy),
+            yaw_rate,
         };
         let mut out = vec![f32::NAN; layout.len];
         observe(&input, &spec, &mut out);

@@ -186,6 +186,8 @@ impl EncounterEnv {
                 sonar: &self.sonar,
                 tracks: &self.radar.tracks,
                 max_speed: self.world.vessels[0].vessel.spec.max_speed,
+                velocity: s.linear_velocity.truncate(),
+                yaw_rate: s.angular_velocity.z,
             },
             &self.config.observation,
             out,

@@ -679,6 +679,8 @@ impl TrainingScene {
                 sonar: &agent.sonar,
                 tracks: &agent.radar.tracks,
                 max_speed: self.model.max_speed,
+                velocity: state.linear_velocity.truncate(),
+                yaw_rate: state.angular_velocity.z,
             },
             &self.model.spec.observation,
             out,

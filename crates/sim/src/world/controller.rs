@@ -126,6 +126,8 @@ pub struct Perception<'a> {
     pub position: DVec2,
     /// In contact with anything during the last step.
     pub collision: bool,
+    /// Yaw rate, rad/s counterclockwise.
+    pub yaw_rate: f64,
     /// Physics time step, s.
     pub dt: f64,
 }

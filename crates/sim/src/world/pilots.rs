@@ -128,6 +128,7 @@ impl Pilots {
                 forward: DVec2::from_angle(me.heading),
                 position: me.position.truncate(),
                 collision: world.vessels[i].collision.any(),
+                yaw_rate: world.body_state(i).angular_velocity.z,
                 dt,
             });
         }

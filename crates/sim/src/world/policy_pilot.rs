@@ -150,6 +150,8 @@ impl Controller for PolicyPilot {
                 sonar: &self.sonar,
                 tracks: &self.radar.tracks,
                 max_speed: self.max_speed,
+                velocity: me.velocity.truncate(),
+                yaw_rate: p.yaw_rate,
             },
             &sensors.observation,
             &mut self.obs,
