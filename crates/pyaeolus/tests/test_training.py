@@ -114,7 +114,6 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "waypoints.toml",
         "colav.toml",
         "colav_traffic.toml",
-        "colav_steady.toml",
         "own_motion/waypoints.toml",
         "own_motion/colav.toml",
         "own_motion/traffic.toml",
