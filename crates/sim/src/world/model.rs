@@ -744,7 +744,7 @@ fn compile_policy(
             key: key.clone(),
             source,
         })?;
-    PolicyPilot::check(&policy, vessel).map_err(|source| SimError::Policy { key, source })?;
+    PolicyPilot::check(&policy).map_err(|source| SimError::Policy { key, source })?;
     Ok(PilotModel::Policy {
         policy: Arc::new(policy),
         radius,

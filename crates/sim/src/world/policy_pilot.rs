@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use aeolus_hull::{Action, Vessel};
+use aeolus_hull::Action;
 use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
@@ -30,9 +30,10 @@ pub struct PolicyPilot {
 }
 
 impl PolicyPilot {
-    /// Whether `policy` can steer `vessel`: it must take the observation of the sensors it
-    /// was trained with ([`Policy::sensors`], the defaults for a file that does not say).
-    pub fn check(policy: &Policy, _vessel: &Vessel) -> Result<(), PolicyError> {
+    /// Whether `policy` can steer a vessel: it must take the observation of the sensors it
+    /// was trained with ([`Policy::sensors`], the defaults for a file that does not say;
+    /// any vessel carries them, as the policy observes through its own).
+    pub fn check(policy: &Policy) -> Result<(), PolicyError> {
         let len = policy.sensors.layout().len;
         if policy.observation_length() == len {
             Ok(())
