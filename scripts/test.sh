@@ -28,8 +28,8 @@ cargo fmt --all -- --check
 
 step "cargo clippy --workspace -- -D warnings (and the GPU ocean's feature)"
 cargo clippy --workspace --all-targets -- -D warnings
-cargo clippy -p aeolus-ocean -p aeolus-sim -p aeolus-cli --all-targets \
-    --features aeolus-ocean/gpu,aeolus-sim/gpu,aeolus-cli/gpu -- -D warnings
+cargo clippy -p aeolus-ocean -p aeolus-sim -p aeolus-cli -p aeolus-render --all-targets \
+    --features aeolus-ocean/gpu,aeolus-sim/gpu,aeolus-cli/gpu,aeolus-render/gpu -- -D warnings
 
 step "benches, one quick pass each (cargo bench -- --test)"
 cargo bench --workspace --exclude aeolus-pyaeolus -- --test
@@ -41,7 +41,7 @@ cargo test --release --workspace --exclude aeolus-pyaeolus 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 
-step "GPU ocean: the parity test on wgpu (Mesa's software Vulkan where there is no GPU)"
+step "GPU: the ocean's parity test and the camera's rasteriser on wgpu (Mesa's software Vulkan where there is no GPU)"
 if command -v apt-get >/dev/null 2>&1 && ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
     apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 \
         || { apt-get update -qq && apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null; } \
@@ -54,6 +54,10 @@ mkdir -p "$MESA_SHADER_CACHE_DIR"
 set +e
 cargo test --release -p aeolus-ocean --features gpu --test gpu_matches_cpu -- --nocapture 2>&1 | tee -a "$log"
 gpu_status=${PIPESTATUS[0]}
+# The camera's offscreen rasteriser on the same adapter.
+cargo test --release -p aeolus-render --features gpu --test rasteriser -- --nocapture 2>&1 | tee -a "$log"
+render_status=${PIPESTATUS[0]}
+if [ "$gpu_status" -eq 0 ]; then gpu_status=$render_status; fi
 set -e
 if [ "$status" -eq 0 ]; then status=$gpu_status; fi
 read -r passed failed < <(awk '/^test result:/ {

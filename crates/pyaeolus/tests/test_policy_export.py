@@ -87,7 +87,8 @@ def test_the_shipped_policy_loads_by_name_and_fine_tunes():
 
     assert "colav" in aeolus.builtin_policies()
     policy = aeolus.load_policy("builtin:colav")
-    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
+    # The observation it was trained on, as its file records it.
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False, observation=policy.scene["observation"])
     obs = env.reset(seed=0)[0]
     actions = policy(obs)
     assert actions.shape == (2, 2) and np.all(np.abs(actions) <= 1.0)

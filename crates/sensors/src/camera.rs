@@ -94,7 +94,7 @@ impl CameraPose {
     }
 
     /// Camera-frame coordinates of a world point: (right, down, forward), m.
-    fn camera_coordinates(&self, p: DVec3) -> DVec3 {
+    pub fn camera_coordinates(&self, p: DVec3) -> DVec3 {
         let d = p - self.position;
         let (s, c) = self.heading.sin_cos();
         let forward = c * d.x + s * d.y;
