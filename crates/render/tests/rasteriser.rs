@@ -210,7 +210,9 @@ fn the_same_scene_renders_the_same_image_bit_for_bit() {
     // between.
     let near = |u: u32, v: u32, colour: [f32; 3]| {
         let px = &a.rgba[4 * (v * spec.width + u) as usize..][..3];
-        px.iter().zip(colour).all(|(&p, c)| (f32::from(p) - 255.0 * c).abs() <= 1.0)
+        px.iter()
+            .zip(colour)
+            .all(|(&p, c)| (f32::from(p) - 255.0 * c).abs() <= 1.0)
     };
     assert!(near(5, 5, lighting.sky), "sky");
     let lit = lighting.ambient + (1.0 - lighting.ambient) * lighting.sun.z as f32;
