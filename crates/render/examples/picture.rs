@@ -8,8 +8,9 @@ use std::path::Path;
 
 use aeolus_hull::hydrostatics::equilibrium_draft;
 use aeolus_hull::{HullForceParams, Vessel};
-use aeolus_render::{Lighting, Mesh, Rasteriser, labels};
-use aeolus_sensors::{CameraPose, CameraSpec};
+use aeolus_ocean::FlatWater;
+use aeolus_render::{Atmosphere, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, WaterGrid, labels};
+use aeolus_sensors::{CameraPose, CameraSpec, Weather};
 use glam::{DQuat, DVec3};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -54,10 +55,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             id: k as u32 + 1,
         })
         .collect();
-    let lighting = Lighting::default();
+    let still = FlatWater::default();
+    let scene = Scene {
+        meshes: &meshes,
+        lamps: &[],
+        sea: Some(Sea {
+            surface: &still,
+            level: 0.0,
+            colour: SEA_COLOUR,
+            grid: WaterGrid::default(),
+        }),
+        atmosphere: Atmosphere::from_weather(&Weather::default()),
+        seed: 0,
+    };
     let mut rasteriser = Rasteriser::new(&spec)?;
-    let frame = rasteriser.render(&camera, &meshes, &lighting)?;
-    let found = labels(&spec, &camera, &meshes, &lighting, &frame);
+    let frame = rasteriser.render(&camera, &scene)?;
+    let found = labels(&spec, &camera, &scene, &frame);
     let mut rgb: Vec<u8> = frame
         .rgba
         .chunks_exact(4)

@@ -3,22 +3,40 @@
 //! This crate holds, so far:
 //! - the labels of a frame: for every vessel, the 2-D box of its hull as the camera
 //!   projects it ([`hull_box`]), clipped to the image and flagged where it is truncated;
-//! - with the feature `gpu`, an offscreen rasteriser (`Rasteriser`) that draws meshes and
-//!   the still water flat-shaded into a colour image and an id image, against whose ids a
-//!   label is tested for occlusion (`labels`). The ocean surface, sky and weather of
-//!   issue 18 are to come.
+//! - the sky, the sun and the fog of the sensors' weather ([`Atmosphere`]);
+//! - the sea surface a camera sees, from the physics' water surface out to the horizon of
+//!   eq. (31) ([`WaterGrid`]);
+//! - with the feature `gpu`, an offscreen rasteriser (`Rasteriser`) that draws a `Scene` —
+//!   the sky, the sea with its Fresnel reflection, sun glitter and foam, the hulls, lamps,
+//!   fog, rain and snow ([`precipitate`]) — into a colour image and an id image, against whose ids a label is tested for
+//!   occlusion (`labels`).
 //!
 //! The camera is the sensors' ([`aeolus_sensors::CameraSpec`] for the intrinsics,
 //! [`aeolus_sensors::CameraPose`] for where it is), so that the pictures and labels are of
 //! the camera the phenomenological detector models. Pixels: u right, v down, from the
 //! image's top-left corner; pixel (i, j) covers [i, i + 1) × [j, j + 1).
 
+mod atmosphere;
 mod error;
 mod labels;
+mod precipitation;
 #[cfg(feature = "gpu")]
 mod raster;
+mod water;
 
+pub use atmosphere::{
+    Atmosphere, NIGHT_ELEVATION_DEG, OPTICAL_DEPTH, air_mass, sun_direction, sun_transmittance,
+};
 pub use error::RenderError;
 pub use labels::{ImageBox, NEAR_PLANE, hull_box};
+pub use precipitation::{
+    LENS_DROPS_PER_MPX, RAIN_STREAKS_PER_MPX, SNOWFLAKES_PER_MPX, precipitate,
+};
 #[cfg(feature = "gpu")]
-pub use raster::{Frame, Label, Lighting, Mesh, Rasteriser, labels};
+pub use raster::{
+    FOAM_FULL, FOAM_START, Frame, Label, Lamp, MIN_CONTRAST, Mesh, Rasteriser, SEA_COLOUR, SEA_ID,
+    Scene, Sea, labels,
+};
+pub use water::{
+    EARTH_RADIUS, WaterGrid, WaterMesh, WaterVertex, curvature_drop, horizon_dip, horizon_distance,
+};

@@ -1,18 +1,20 @@
-//! The offscreen rasteriser (feature `gpu`): the vessels' meshes and the still water drawn
-//! from a camera into a colour image and an id image, on any wgpu adapter (Mesa's software
-//! Vulkan where there is no GPU). The id image is what tests a label's box for occlusion.
+//! The offscreen rasteriser (feature `gpu`): the sky, the sea and the vessels' meshes
+//! drawn from a camera into a colour image and an id image, on any wgpu adapter (Mesa's
+//! software Vulkan where there is no GPU). The id image is what tests a label's box for
+//! occlusion: by other vessels, by terrain, by the crest of a wave.
 //!
 //! Vertices go to the GPU in the camera frame, moved and turned on the CPU in f64: a scene
 //! kilometres from the origin keeps millimetre precision in f32.
 
 use std::sync::mpsc;
 
+use aeolus_ocean::WaterSurface;
 use aeolus_sensors::{CameraPose, CameraSpec};
 use glam::DVec3;
-use wgpu::util::DeviceExt;
 
 use crate::labels::NEAR_PLANE;
-use crate::{ImageBox, RenderError, hull_box};
+use crate::water::WaterGrid;
+use crate::{Atmosphere, ImageBox, RenderError, hull_box, precipitate};
 
 /// A mesh to draw: triangles over world-frame vertices (m), one colour, one id.
 #[derive(Clone, Copy, Debug)]
@@ -23,35 +25,79 @@ pub struct Mesh<'a> {
     pub triangles: &'a [[u32; 3]],
     /// Linear RGB in [0, 1].
     pub colour: [f32; 3],
-    /// The id its pixels get in [`Frame::ids`]: at least 1 (0 is sky and water).
+    /// The id its pixels get in [`Frame::ids`]: from 1 to [`SEA_ID`] − 1 (0 is the sky's).
     pub id: u32,
 }
 
-/// What a frame shows, besides its meshes.
-#[derive(Clone, Copy, Debug)]
-pub struct Lighting {
-    /// Unit vector toward the sun, world frame.
-    pub sun: DVec3,
-    /// Share of the light that reaches facets turned from the sun, in [0, 1].
-    pub ambient: f32,
-    /// Sky colour, linear RGB.
-    pub sky: [f32; 3],
-    /// Still water at this level (m), drawn out to the horizon distance of eq. (31) and
-    /// hiding what is under it; `None` draws none.
-    pub water_level: Option<f64>,
-    /// Water colour, linear RGB.
-    pub water: [f32; 3],
+/// The id of the sea's pixels in [`Frame::ids`] (the sky's is 0).
+pub const SEA_ID: u32 = u32::MAX;
+
+/// A lamp: a navigation light or a deck light, drawn as a small disc of its own light
+/// (what a camera sees of a vessel at night).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lamp {
+    /// Where it is, world frame, m.
+    pub position: DVec3,
+    /// Its radiance, linear RGB (above 1 for a lamp brighter than the lit scene).
+    pub colour: [f32; 3],
+    /// Its radius, m; drawn at least a pixel and a half across whatever the range.
+    pub radius: f64,
+    /// The id of the vessel that carries it (its pixels count as that vessel's).
+    pub id: u32,
 }
 
-impl Default for Lighting {
-    fn default() -> Self {
-        Self {
-            sun: DVec3::new(0.3, 0.2, 0.93).normalize(),
-            ambient: 0.35,
-            sky: [0.55, 0.7, 0.9],
-            water_level: Some(0.0),
-            water: [0.05, 0.2, 0.3],
-        }
+/// The sea of a scene: the physics' water surface, drawn on a [`WaterGrid`] out to the
+/// horizon of eq. (31).
+#[derive(Clone, Copy)]
+pub struct Sea<'a> {
+    /// The surface, whose elevations are measured from `level`.
+    pub surface: &'a dyn WaterSurface,
+    /// Still-water level, m: hulls are labelled above it ([`hull_box`]).
+    pub level: f64,
+    /// Colour of the light scattered out of the water, linear RGB.
+    pub colour: [f32; 3],
+    /// The grid it is drawn on.
+    pub grid: WaterGrid,
+}
+
+impl std::fmt::Debug for Sea<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Sea")
+            .field("level", &self.level)
+            .field("colour", &self.colour)
+            .field("grid", &self.grid)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Deep ocean water's colour, linear RGB: a dark blue-green.
+pub const SEA_COLOUR: [f32; 3] = [0.012, 0.05, 0.075];
+
+/// Jacobian of the horizontal displacement at which foam begins (it is whole at
+/// [`FOAM_FULL`]): crests sharpened past it break (Tessendorf 2001; the paper's [21]).
+pub const FOAM_START: f64 = 0.7;
+/// Jacobian at which the sea is covered in foam (the surface folds at 0).
+pub const FOAM_FULL: f64 = 0.2;
+
+/// What a frame shows: meshes, lamps, a sea, under an atmosphere.
+#[derive(Clone, Copy, Debug)]
+pub struct Scene<'a> {
+    /// The meshes: hulls, terrain.
+    pub meshes: &'a [Mesh<'a>],
+    /// The lamps (drawn whatever the light: a lamp by day is lost in it).
+    pub lamps: &'a [Lamp],
+    /// The sea, or none (the sky all round).
+    pub sea: Option<Sea<'a>>,
+    /// The sky, the sun and the air ([`Atmosphere::from_weather`]).
+    pub atmosphere: Atmosphere,
+    /// Seed of the frame's random parts: where the rain and snow fall ([`precipitate`]).
+    pub seed: u64,
+}
+
+impl Scene<'_> {
+    /// The still-water level hulls are labelled above, if there is a sea.
+    pub fn water_level(&self) -> Option<f64> {
+        self.sea.map(|s| s.level)
     }
 }
 
@@ -62,9 +108,9 @@ pub struct Frame {
     pub width: u32,
     /// Height, pixels.
     pub height: u32,
-    /// RGBA, 8 bits a channel (linear), 4·width·height bytes.
+    /// RGBA, 8 bits a channel, sRGB-encoded, 4·width·height bytes.
     pub rgba: Vec<u8>,
-    /// The id of the mesh each pixel shows (0: sky or water).
+    /// The id of the mesh each pixel shows: 0 the sky, [`SEA_ID`] the sea.
     pub ids: Vec<u32>,
 }
 
@@ -78,41 +124,104 @@ pub struct Label {
     pub bbox: ImageBox,
     /// Its pixels in the id image (> 0: a hidden vessel has no label).
     pub visible_pixels: u32,
+    /// Distance from the camera to the nearest of its vertices, m.
+    pub distance: f64,
+    /// Share of its contrast the fog leaves at that distance, e^{−β·d} (Koschmieder; at
+    /// least [`MIN_CONTRAST`], or it has no label).
+    pub contrast: f64,
 }
 
-/// Uniforms of `raster.wgsl` (32 bytes).
+/// Contrast under which the fog hides a vessel (and it gets no label): Koschmieder's 2 %,
+/// the threshold that defines the visibility — a vessel beyond the visibility is not seen.
+pub const MIN_CONTRAST: f64 = 0.02;
+
+/// Uniforms of `raster.wgsl` (176 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct CameraUniform {
+struct FrameUniform {
     scale: [f32; 2],
     near: f32,
-    ambient: f32,
-    sun: [f32; 3],
-    _pad: f32,
+    extinction: f32,
+    half_size: [f32; 2],
+    focal: f32,
+    cloud: f32,
+    sun: [f32; 4],
+    sunlight: [f32; 4],
+    sun_disc: [f32; 4],
+    zenith: [f32; 4],
+    horizon: [f32; 4],
+    skylight: [f32; 4],
+    fog: [f32; 4],
+    water: [f32; 4],
+    tone: [f32; 4],
 }
 
-/// One vertex of `raster.wgsl` (40 bytes).
+/// Materials of `raster.wgsl`.
+const HULL: u32 = 0;
+const SEA: u32 = 1;
+const LIGHT: u32 = 2;
+
+/// One vertex of `raster.wgsl` (48 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct Vertex {
     position: [f32; 3],
     normal: [f32; 3],
     colour: [f32; 3],
+    foam: f32,
     id: u32,
+    material: u32,
 }
 
-const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// The rasteriser of one camera's image size: device, pipeline, targets and readback
-/// buffers, built once.
+/// A GPU buffer that grows to what a frame needs and is kept for the next.
+struct Growable {
+    buffer: Option<wgpu::Buffer>,
+    usage: wgpu::BufferUsages,
+    label: &'static str,
+}
+
+impl Growable {
+    fn new(label: &'static str, usage: wgpu::BufferUsages) -> Self {
+        Self {
+            buffer: None,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            label,
+        }
+    }
+
+    /// The buffer holding `bytes`, reallocated (to the next power of two) when too small.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) -> &wgpu::Buffer {
+        let size = (bytes.len() as u64).max(4).next_power_of_two();
+        if self.buffer.as_ref().is_none_or(|b| b.size() < size) {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size,
+                usage: self.usage,
+                mapped_at_creation: false,
+            }));
+        }
+        let buffer = self.buffer.as_ref().expect("allocated above");
+        queue.write_buffer(buffer, 0, bytes);
+        buffer
+    }
+}
+
+/// The rasteriser of one camera's image size: device, pipelines, targets and buffers,
+/// built once and reused frame after frame.
 pub struct Rasteriser {
     spec: CameraSpec,
     device: wgpu::Device,
     queue: wgpu::Queue,
-    pipeline: wgpu::RenderPipeline,
-    layout: wgpu::BindGroupLayout,
+    sky: wgpu::RenderPipeline,
+    surfaces: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    vertices: Growable,
+    indices: Growable,
     colour: wgpu::Texture,
     ids: wgpu::Texture,
     depth: wgpu::TextureView,
@@ -163,7 +272,7 @@ impl Rasteriser {
             source: wgpu::ShaderSource::Wgsl(include_str!("raster.wgsl").into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("camera"),
+            label: Some("frame"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -180,42 +289,68 @@ impl Rasteriser {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let attributes =
-            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Uint32];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("raster"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Greater),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(COLOUR_FORMAT.into()), Some(ID_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
+        let attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32, 4 => Uint32, 5 => Uint32
+        ];
+        let vertex_layout = [Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &attributes,
+        })];
+        let targets = [Some(COLOUR_FORMAT.into()), Some(ID_FORMAT.into())];
+        let pipeline =
+            |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: bool| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &shader,
+                        entry_point: Some(vs),
+                        compilation_options: Default::default(),
+                        buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(depth),
+                        depth_compare: Some(if depth {
+                            wgpu::CompareFunction::Greater
+                        } else {
+                            wgpu::CompareFunction::Always
+                        }),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &shader,
+                        entry_point: Some(fs),
+                        compilation_options: Default::default(),
+                        targets: &targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let sky = pipeline("sky", "vs_sky", "fs_sky", &[], false);
+        let surfaces = pipeline("surfaces", "vs_main", "fs_main", &vertex_layout, true);
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
         });
         let size = wgpu::Extent3d {
             width: spec.width,
@@ -249,8 +384,12 @@ impl Rasteriser {
             spec: *spec,
             device,
             queue,
-            pipeline,
-            layout,
+            sky,
+            surfaces,
+            uniforms,
+            bind,
+            vertices: Growable::new("vertices", wgpu::BufferUsages::VERTEX),
+            indices: Growable::new("indices", wgpu::BufferUsages::INDEX),
             colour,
             ids,
             depth,
@@ -265,55 +404,56 @@ impl Rasteriser {
         &self.adapter
     }
 
-    /// The frame the camera at `pose` sees of `meshes` under `lighting`.
-    pub fn render(
-        &mut self,
-        pose: &CameraPose,
-        meshes: &[Mesh<'_>],
-        lighting: &Lighting,
-    ) -> Result<Frame, RenderError> {
-        if let Some(m) = meshes.iter().find(|m| m.id == 0) {
+    /// The camera this rasteriser draws the images of.
+    pub fn spec(&self) -> &CameraSpec {
+        &self.spec
+    }
+
+    /// The frame the camera at `pose` sees of `scene`.
+    pub fn render(&mut self, pose: &CameraPose, scene: &Scene<'_>) -> Result<Frame, RenderError> {
+        if let Some(m) = scene.meshes.iter().find(|m| m.id == 0 || m.id == SEA_ID) {
             return Err(RenderError::Mesh(format!(
-                "a mesh of {} triangles has id 0, which is the sky's and the water's",
-                m.triangles.len()
+                "a mesh of {} triangles has id {}: allowed 1 to {} (0 is the sky's, {SEA_ID} the sea's)",
+                m.triangles.len(),
+                m.id,
+                SEA_ID - 1
             )));
         }
-        let vertices = self.vertices(pose, meshes, lighting)?;
+        let (vertices, indices) = self.geometry(pose, scene)?;
         let (w, h) = (self.spec.width, self.spec.height);
         let f = self.spec.focal_px();
-        let sun = to_camera(pose, lighting.sun);
-        let uniform = CameraUniform {
+        let a = &scene.atmosphere;
+        let sun = to_camera(pose, a.sun);
+        let rgb = |c: [f64; 3]| [c[0] as f32, c[1] as f32, c[2] as f32, 0.0];
+        let water = scene.sea.map_or(SEA_COLOUR, |s| s.colour);
+        let uniform = FrameUniform {
             scale: [
                 (2.0 * f / f64::from(w)) as f32,
                 (2.0 * f / f64::from(h)) as f32,
             ],
             near: NEAR_PLANE as f32,
-            ambient: lighting.ambient,
-            sun: [sun.x as f32, sun.y as f32, sun.z as f32],
-            _pad: 0.0,
+            extinction: a.extinction as f32,
+            half_size: [0.5 * w as f32, 0.5 * h as f32],
+            focal: f as f32,
+            cloud: a.cloud_cover as f32,
+            sun: [sun.x as f32, sun.y as f32, sun.z as f32, 0.0],
+            sunlight: rgb(a.sunlight),
+            sun_disc: rgb(a.sun_disc),
+            zenith: rgb(a.zenith),
+            horizon: rgb(a.horizon),
+            skylight: rgb(a.skylight),
+            fog: rgb(a.fog),
+            water: [water[0], water[1], water[2], 0.0],
+            tone: [a.exposure() as f32, 0.0, 0.0, 0.0],
         };
-        let uniforms = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("camera"),
-                contents: bytemuck::bytes_of(&uniform),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("camera"),
-            layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
-        });
-        let buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("vertices"),
-                contents: bytemuck::cast_slice(&vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            });
+        self.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniform));
+        let vertex_buffer =
+            self.vertices
+                .write(&self.device, &self.queue, bytemuck::cast_slice(&vertices));
+        let index_buffer =
+            self.indices
+                .write(&self.device, &self.queue, bytemuck::cast_slice(&indices));
         let colour_view = self.colour.create_view(&Default::default());
         let id_view = self.ids.create_view(&Default::default());
         let mut encoder = self
@@ -322,34 +462,20 @@ impl Rasteriser {
                 label: Some("frame"),
             });
         {
-            let sky = lighting.sky;
+            let clear = |view| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })
+            };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
-                color_attachments: &[
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &colour_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color {
-                                r: f64::from(sky[0]),
-                                g: f64::from(sky[1]),
-                                b: f64::from(sky[2]),
-                                a: 1.0,
-                            }),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                    Some(wgpu::RenderPassColorAttachment {
-                        view: &id_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    }),
-                ],
+                color_attachments: &[clear(&colour_view), clear(&id_view)],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &self.depth,
                     depth_ops: Some(wgpu::Operations {
@@ -362,10 +488,15 @@ impl Rasteriser {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..vertices.len() as u32, 0..1);
+            pass.set_bind_group(0, &self.bind, &[]);
+            pass.set_pipeline(&self.sky);
+            pass.draw(0..3, 0..1);
+            if !indices.is_empty() {
+                pass.set_pipeline(&self.surfaces);
+                pass.set_vertex_buffer(0, vertex_buffer.slice(..));
+                pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..indices.len() as u32, 0, 0..1);
+            }
         }
         let layer = u64::from(self.row) * u64::from(h);
         for (k, texture) in [&self.colour, &self.ids].into_iter().enumerate() {
@@ -422,34 +553,30 @@ impl Rasteriser {
             }
         };
         self.readback.unmap();
+        let mut frame = frame;
+        if a.rain > 0.0 || a.snow > 0.0 {
+            precipitate(&mut frame.rgba, w, h, a.rain, a.snow, scene.seed);
+        }
         Ok(frame)
     }
 
-    /// Every triangle of `meshes` and the water, in the camera frame, three vertices each.
-    fn vertices(
+    /// The vertices (camera frame) and triangles of the meshes, the lamps and the sea.
+    fn geometry(
         &self,
         pose: &CameraPose,
-        meshes: &[Mesh<'_>],
-        lighting: &Lighting,
-    ) -> Result<Vec<Vertex>, RenderError> {
-        let mut out = Vec::new();
-        let mut push = |corners: [DVec3; 3], colour: [f32; 3], id: u32| {
-            let normal = to_camera(
-                pose,
-                (corners[1] - corners[0]).cross(corners[2] - corners[0]),
-            )
-            .normalize_or_zero();
-            for c in corners {
-                let p = pose.camera_coordinates(c);
-                out.push(Vertex {
-                    position: [p.x as f32, p.y as f32, p.z as f32],
-                    normal: [normal.x as f32, normal.y as f32, normal.z as f32],
-                    colour,
-                    id,
-                });
-            }
+        scene: &Scene<'_>,
+    ) -> Result<(Vec<Vertex>, Vec<u32>), RenderError> {
+        let mut vertices = Vec::new();
+        let mut indices = Vec::new();
+        let at = |p: DVec3| {
+            let q = pose.camera_coordinates(p);
+            [q.x as f32, q.y as f32, q.z as f32]
         };
-        for m in meshes {
+        let dir = |v: DVec3| {
+            let q = to_camera(pose, v).normalize_or_zero();
+            [q.x as f32, q.y as f32, q.z as f32]
+        };
+        for m in scene.meshes {
             for (k, t) in m.triangles.iter().enumerate() {
                 let corner = |i: u32| {
                     m.vertices.get(i as usize).copied().ok_or_else(|| {
@@ -460,26 +587,57 @@ impl Rasteriser {
                         ))
                     })
                 };
-                push(
-                    [corner(t[0])?, corner(t[1])?, corner(t[2])?],
-                    m.colour,
-                    m.id,
-                );
+                let c = [corner(t[0])?, corner(t[1])?, corner(t[2])?];
+                // Flat shading: each triangle its own three vertices and its facet normal.
+                let normal = dir((c[1] - c[0]).cross(c[2] - c[0]));
+                for p in c {
+                    indices.push(vertices.len() as u32);
+                    vertices.push(Vertex {
+                        position: at(p),
+                        normal,
+                        colour: m.colour,
+                        foam: 0.0,
+                        id: m.id,
+                        material: HULL,
+                    });
+                }
             }
         }
-        if let Some(level) = lighting.water_level {
-            // Out to the horizon distance of eq. (31), d_H ≈ 3570·√h, h the camera's height
-            // above the water (at least 1 m, so that a camera at the waterline still sees
-            // water around it).
-            let height = (pose.position.z - level).max(1.0);
-            let reach = 3570.0 * height.sqrt();
-            let c = pose.position;
-            let at = |x: f64, y: f64| DVec3::new(c.x + x * reach, c.y + y * reach, level);
-            let (a, b, cc, d) = (at(-1.0, -1.0), at(1.0, -1.0), at(1.0, 1.0), at(-1.0, 1.0));
-            push([a, b, cc], lighting.water, 0);
-            push([a, cc, d], lighting.water, 0);
+        let f = self.spec.focal_px();
+        for lamp in scene.lamps {
+            // A square facing the camera, at least 1.5 pixels across.
+            let q = pose.camera_coordinates(lamp.position);
+            if q.z <= NEAR_PLANE {
+                continue;
+            }
+            let r = lamp.radius.max(0.75 * q.z / f);
+            let base = vertices.len() as u32;
+            for (dx, dy) in [(-r, -r), (r, -r), (r, r), (-r, r)] {
+                vertices.push(Vertex {
+                    position: [(q.x + dx) as f32, (q.y + dy) as f32, q.z as f32],
+                    normal: [0.0, 0.0, -1.0],
+                    colour: lamp.colour,
+                    foam: 0.0,
+                    id: lamp.id,
+                    material: LIGHT,
+                });
+            }
+            indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
         }
-        Ok(out)
+        if let Some(sea) = &scene.sea {
+            let mesh = sea.grid.mesh(&self.spec, pose, sea.surface, sea.level);
+            let base = vertices.len() as u32;
+            vertices.extend(mesh.vertices.iter().map(|v| Vertex {
+                position: at(v.position),
+                normal: dir(v.normal),
+                colour: sea.colour,
+                foam: ((FOAM_START - v.jacobian) / (FOAM_START - FOAM_FULL)).clamp(0.0, 1.0) as f32,
+                id: SEA_ID,
+                material: SEA,
+            }));
+            indices.extend(mesh.triangles.iter().flatten().map(|&i| base + i));
+        }
+        Ok((vertices, indices))
     }
 }
 
@@ -489,28 +647,40 @@ fn to_camera(pose: &CameraPose, v: DVec3) -> DVec3 {
 }
 
 /// The labels of `frame`: each mesh with pixels in it, with the box of its projected hull
-/// above `lighting`'s water ([`hull_box`]); a mesh that is wholly hidden (behind another,
-/// or under the water) has none.
+/// above the scene's still water ([`hull_box`]). A mesh that is wholly hidden (behind
+/// another, under the water, behind a crest) has none, nor one the fog hides (its
+/// contrast under [`MIN_CONTRAST`]).
 pub fn labels(
     spec: &CameraSpec,
     pose: &CameraPose,
-    meshes: &[Mesh<'_>],
-    lighting: &Lighting,
+    scene: &Scene<'_>,
     frame: &Frame,
 ) -> Vec<Label> {
     let mut counts = std::collections::BTreeMap::<u32, u32>::new();
-    for &id in frame.ids.iter().filter(|&&id| id != 0) {
+    for &id in frame.ids.iter().filter(|&&id| id != 0 && id != SEA_ID) {
         *counts.entry(id).or_default() += 1;
     }
-    meshes
+    scene
+        .meshes
         .iter()
         .filter_map(|m| {
             let visible_pixels = *counts.get(&m.id)?;
-            let bbox = hull_box(spec, pose, m.vertices, m.triangles, lighting.water_level)?;
+            let distance = m
+                .vertices
+                .iter()
+                .map(|v| v.distance(pose.position))
+                .fold(f64::INFINITY, f64::min);
+            let contrast = scene.atmosphere.transmittance(distance);
+            if contrast < MIN_CONTRAST {
+                return None;
+            }
+            let bbox = hull_box(spec, pose, m.vertices, m.triangles, scene.water_level())?;
             Some(Label {
                 id: m.id,
                 bbox,
                 visible_pixels,
+                distance,
+                contrast,
             })
         })
         .collect()

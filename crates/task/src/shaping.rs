@@ -22,8 +22,13 @@
 //!   at most −1, beyond that range, for the heading's change Δψ since the encounter
 //!   began: a change of course, not the act of turning, so that a quick turn onto a new
 //!   course costs as long as the course is held (a yaw-rate penalty would not).
-//! - Overtaking (rule 13: keep clear, either side) and safe passings get no term: the
-//!   paper's distance penalties already cover them.
+//! - Overtaking (rule 13: keep clear, either side) and safe passings get no situation
+//!   term: the paper's distance penalties already cover them.
+//! - **Clearance** (rule 8(d): pass at a safe distance), for every tracked target whatever
+//!   the situation: −(1 − d/d_safe) inside the safe distance d_safe, weighted by its own
+//!   w_clear (off by default). The paper's distance penalty r_d (eq. 62) falls off with the
+//!   time to collision, not the range, and measured, a policy trained with it passed
+//!   crossing targets at 20-28 m, inside the benchmark's 30 m (issue 17).
 //!
 //! The situation is classified from the radar track (what the agent senses), with the
 //! target's course over ground as its heading, when the risk of collision arises, and
@@ -60,6 +65,11 @@ pub struct ColregShaping {
     /// Targets slower than this have no course to classify and get no term, m/s.
     /// Default 0.5.
     pub min_target_speed: f64,
+    /// Weight w_clear of the clearance term per physics step. Default 0: off.
+    pub clearance_weight: f64,
+    /// Safe distance d_safe of the clearance term, between centres, m. Default 30, the
+    /// benchmark's safe distance (`aeolus_colreg::ScoreParams::safe_distance`).
+    pub safe_distance: f64,
 }
 
 impl Default for ColregShaping {
@@ -72,6 +82,8 @@ impl Default for ColregShaping {
             head_on_deg: 10.0,
             course_deg: 30.0,
             min_target_speed: 0.5,
+            clearance_weight: 0.0,
+            safe_distance: 30.0,
         }
     }
 }
@@ -92,7 +104,15 @@ impl ColregShaping {
             0.0,
             100.0,
             " m/s",
-        )
+        )?;
+        check(
+            key("clearance_weight"),
+            self.clearance_weight,
+            0.0,
+            100.0,
+            "",
+        )?;
+        check(key("safe_distance"), self.safe_distance, 0.1, 1e4, " m")
     }
 }
 
@@ -208,23 +228,35 @@ pub fn shaping_term(
     }
 }
 
+/// The clearance term of one track, in [−1, 0]: −(1 − d/d_safe) inside the safe
+/// distance, 0 beyond it (rule 8(d)).
+pub fn clearance_term(track: &Track, params: &ColregShaping) -> f64 {
+    -(1.0 - track.distance / params.safe_distance).max(0.0)
+}
+
 /// r_C = w_C · Σ over the `encounters` under way (see [`update_situations`]) of their
-/// terms; 0 with weight 0, the paper's reward.
+/// terms + w_clear · Σ over the tracks of their clearance terms; 0 with both weights 0,
+/// the paper's reward.
 pub fn colreg_shaping(
     own: &OwnMotion,
     tracks: &[Track],
     encounters: &[EncounterMemory],
     params: &ColregShaping,
 ) -> f64 {
-    if params.weight == 0.0 {
-        return 0.0;
+    let mut r_c = 0.0;
+    if params.weight != 0.0 {
+        let sum: f64 = encounters
+            .iter()
+            .filter_map(|e| {
+                let t = tracks.iter().find(|t| t.target == e.target)?;
+                Some(shaping_term(own, t, e, params))
+            })
+            .sum();
+        r_c += params.weight * sum;
     }
-    let sum: f64 = encounters
-        .iter()
-        .filter_map(|e| {
-            let t = tracks.iter().find(|t| t.target == e.target)?;
-            Some(shaping_term(own, t, e, params))
-        })
-        .sum();
-    params.weight * sum
+    if params.clearance_weight != 0.0 {
+        let sum: f64 = tracks.iter().map(|t| clearance_term(t, params)).sum();
+        r_c += params.clearance_weight * sum;
+    }
+    r_c
 }

@@ -7,7 +7,7 @@ use aeolus_colreg::Situation;
 use aeolus_sensors::Track;
 use aeolus_task::{
     ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, classify_track,
-    colreg_shaping, shaping_term, step_reward, update_situations,
+    clearance_term, colreg_shaping, shaping_term, step_reward, update_situations,
 };
 use glam::DVec2;
 
@@ -218,6 +218,46 @@ fn the_shaping_adds_to_the_papers_total_and_is_off_by_default() {
 }
 
 #[test]
+fn the_clearance_term_charges_every_target_inside_the_safe_distance_linearly() {
+    let north = own(FRAC_PI_2, 5.0);
+    let params = ColregShaping {
+        clearance_weight: 0.2,
+        safe_distance: 30.0,
+        ..ColregShaping::default()
+    };
+    // A target 12 m off the starboard beam, one 45 m ahead and one at exactly d_safe.
+    let near = track(&north, DVec2::new(12.0, 0.0), DVec2::new(0.0, 5.0));
+    let far = track(&north, DVec2::new(0.0, 45.0), DVec2::new(0.0, -5.0));
+    let edge = track(&north, DVec2::new(-30.0, 0.0), DVec2::ZERO);
+    assert!((clearance_term(&near, &params) - -(1.0 - 12.0 / 30.0)).abs() < 1e-15);
+    assert_eq!(clearance_term(&far, &params), 0.0);
+    assert_eq!(clearance_term(&edge, &params), 0.0);
+    // Whatever the situation and without any encounter under way: w_clear · Σ terms.
+    let tracks = [near, far, edge];
+    let r_c = colreg_shaping(&north, &tracks, &[], &params);
+    assert!((r_c - 0.2 * -0.6).abs() < 1e-15);
+    // Off by default, and it adds to the situation terms when both are on.
+    assert_eq!(
+        colreg_shaping(&north, &tracks, &[], &ColregShaping::default()),
+        0.0
+    );
+    let head_on = [track(
+        &own(FRAC_PI_2 - 0.3, 5.0),
+        DVec2::new(0.0, 20.0),
+        DVec2::new(0.0, -5.0),
+    )];
+    let turned = own(FRAC_PI_2 - 0.3, 5.0);
+    let both = ColregShaping {
+        weight: 0.1,
+        ..params
+    };
+    let situations = [memory(Situation::HeadOn)];
+    let expected = 0.1 * shaping_term(&turned, &head_on[0], &situations[0], &both)
+        + 0.2 * -(1.0 - 20.0 / 30.0);
+    assert!((colreg_shaping(&turned, &head_on, &situations, &both) - expected).abs() < 1e-15);
+}
+
+#[test]
 fn bad_shaping_constants_name_their_key() {
     let mut params = RewardParams::default();
     params.colreg.weight = -1.0;
@@ -229,4 +269,10 @@ fn bad_shaping_constants_name_their_key() {
     };
     let e = params.validate("rewards").unwrap_err();
     assert_eq!(e.key, "rewards.colreg.late_range");
+    params.colreg = ColregShaping {
+        safe_distance: 0.0,
+        ..ColregShaping::default()
+    };
+    let e = params.validate("rewards").unwrap_err();
+    assert_eq!(e.key, "rewards.colreg.safe_distance");
 }
