@@ -23,25 +23,9 @@ for component in rustfmt clippy; do
     fi
 done
 
-step "cargo fmt --check"
-cargo fmt --all -- --check
-
-step "cargo clippy --workspace -- -D warnings (and the GPU ocean's feature)"
-cargo clippy --workspace --all-targets -- -D warnings
-cargo clippy -p aeolus-ocean -p aeolus-sim -p aeolus-cli -p aeolus-render --all-targets \
-    --features aeolus-ocean/gpu,aeolus-sim/gpu,aeolus-cli/gpu,aeolus-render/gpu -- -D warnings
-
-step "benches, one quick pass each (cargo bench -- --test)"
-cargo bench --workspace --exclude aeolus-pyaeolus -- --test
-
-step "cargo test (release)"
-log=$(mktemp)
-set +e
-cargo test --release --workspace --exclude aeolus-pyaeolus 2>&1 | tee "$log"
-status=${PIPESTATUS[0]}
-set -e
-
-step "GPU: the ocean's parity test and the camera's rasteriser on wgpu (Mesa's software Vulkan where there is no GPU)"
+# wgpu needs an adapter: `aeolus render` (built by default) and the GPU tests run on Mesa's
+# software Vulkan where there is no GPU.
+step "Mesa's software Vulkan (for wgpu where there is no GPU)"
 if command -v apt-get >/dev/null 2>&1 && ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
     apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 \
         || { apt-get update -qq && apt-get install -y -qq mesa-vulkan-drivers libvulkan1 >/dev/null; } \
@@ -51,13 +35,31 @@ export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d)}
 chmod 700 "$XDG_RUNTIME_DIR"
 export MESA_SHADER_CACHE_DIR=$PWD/target/mesa-shader-cache
 mkdir -p "$MESA_SHADER_CACHE_DIR"
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy --workspace -- -D warnings (and the GPU ocean's feature)"
+cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy -p aeolus-ocean -p aeolus-sim -p aeolus-cli -p aeolus-render --all-targets \
+    --features aeolus-ocean/gpu,aeolus-sim/gpu,aeolus-sim/render,aeolus-cli/gpu,aeolus-render/gpu -- -D warnings
+
+step "benches, one quick pass each (cargo bench -- --test)"
+cargo bench --workspace --exclude aeolus-pyaeolus -- --test
+
+# The camera's rasteriser and `aeolus render` run here: the command line's default
+# feature `render` builds aeolus-render with wgpu.
+step "cargo test (release)"
+log=$(mktemp)
+set +e
+cargo test --release --workspace --exclude aeolus-pyaeolus 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+
+step "GPU: the ocean's parity test on wgpu (Mesa's software Vulkan where there is no GPU)"
 set +e
 cargo test --release -p aeolus-ocean --features gpu --test gpu_matches_cpu -- --nocapture 2>&1 | tee -a "$log"
 gpu_status=${PIPESTATUS[0]}
-# The camera's offscreen rasteriser on the same adapter.
-cargo test --release -p aeolus-render --features gpu --test rasteriser -- --nocapture 2>&1 | tee -a "$log"
-render_status=${PIPESTATUS[0]}
-if [ "$gpu_status" -eq 0 ]; then gpu_status=$render_status; fi
 set -e
 if [ "$status" -eq 0 ]; then status=$gpu_status; fi
 read -r passed failed < <(awk '/^test result:/ {
@@ -80,7 +82,8 @@ fi
 # PyTorch from the registry is the CUDA build (about 3 GB); it runs on the CPU.
 "$venv/bin/python" -m pip install -q "maturin>=1.16,<1.17" "pytest>=7" "gymnasium>=1.0,<2" \
     "pettingzoo>=1.24" "numpy>=1.24" "torch>=2.0" "safetensors>=0.4" "tensorboard>=2.10" \
-    "tqdm>=4" "stable-baselines3>=2.0" "mypy>=1.10" "mcap>=1.1" "supersuit>=3.9" "vermin>=1.6"
+    "tqdm>=4" "stable-baselines3>=2.0" "mypy>=1.10" "mcap>=1.1" "supersuit>=3.9" "vermin>=1.6" \
+    "pycocotools>=2.0"
 
 step "python: build the wheel (maturin) and install it"
 rm -rf target/wheels

@@ -19,6 +19,25 @@ pub enum BenchCommand {
     /// Ocean updates (3 cascades, the fields the queries read) on the CPU or the GPU: ms per
     /// update with and without the readback physics needs, and the adapter.
     Ocean(OceanBench),
+    /// Camera frames of the islands scene (TMA sea, two islands, eight motorboats) from
+    /// the first boat's forward camera: ms per frame, by stage, and the adapter.
+    #[cfg(feature = "render")]
+    Render(RenderBench),
+}
+
+/// Options of `aeolus bench render`.
+#[cfg(feature = "render")]
+#[derive(Debug, Args)]
+pub struct RenderBench {
+    /// Frames to time (after 2 warm-up frames), 25 physics steps apart.
+    #[arg(long, default_value_t = 20)]
+    frames: u64,
+    /// Image width, pixels.
+    #[arg(long, default_value_t = 640)]
+    width: u32,
+    /// Image height, pixels.
+    #[arg(long, default_value_t = 480)]
+    height: u32,
 }
 
 /// Options of `aeolus bench ocean`.
@@ -73,6 +92,8 @@ pub fn run(cmd: BenchCommand) -> CliResult {
         BenchCommand::World(args) => args,
         BenchCommand::TrainScene(b) => return train_scene(b),
         BenchCommand::Ocean(b) => return ocean(b),
+        #[cfg(feature = "render")]
+        BenchCommand::Render(b) => return render(b),
     };
     if args.steps == 0 {
         return Err("invalid bench: --steps must be at least 1".into());
@@ -207,6 +228,63 @@ fn ocean(b: OceanBench) -> CliResult {
         "ms_per_update_with_readback": with_readback,
         "ms_per_update_without_readback": without_readback,
         "updates_per_s_without_readback": 1e3 / without_readback,
+    });
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+#[cfg(feature = "render")]
+fn render(b: RenderBench) -> CliResult {
+    use aeolus_sim::frames::{CameraMount, FrameMaker, WorldCamera};
+    use aeolus_sim::sensors::CameraSpec;
+    if b.frames == 0 {
+        return Err("invalid bench: --frames must be at least 1".into());
+    }
+    let spec = islands_fleet(8)?;
+    let model = WorldModel::compile(&spec, Path::new("."))?;
+    let mut world = World::new(model.clone(), spec.seed)?;
+    let mut pilots = Pilots::new(&model);
+    let camera = WorldCamera {
+        spec: CameraSpec {
+            width: b.width,
+            height: b.height,
+            ..CameraSpec::default()
+        },
+        mount: CameraMount::Onboard { vessel: 0 },
+    };
+    camera
+        .spec
+        .validate("camera")
+        .map_err(|e| crate::error::CliError::Usage(format!("{e} (--width, --height)")))?;
+    let mut maker = FrameMaker::new(&model, &camera.spec)?;
+    let mut labels = 0;
+    for k in 0..2 + b.frames {
+        if k == 2 {
+            maker = FrameMaker::new(&model, &camera.spec)?;
+        }
+        for _ in 0..25 {
+            pilots.act(&mut world);
+            world.step();
+        }
+        let shot = maker.render(&world, &camera, k)?;
+        labels += shot.labels.len();
+    }
+    let t = maker.timings();
+    let per_frame = |s: f64| 1e3 * s / t.frames as f64;
+    let total = t.geometry_s + t.gpu_s + t.precipitation_s;
+    let report = serde_json::json!({
+        "adapter": maker.adapter(),
+        "width": b.width,
+        "height": b.height,
+        "frames": t.frames,
+        "labels": labels,
+        "ms_per_frame": per_frame(total),
+        "frames_per_s": t.frames as f64 / total,
+        "stage_ms_per_frame": {
+            "geometry": per_frame(t.geometry_s),
+            "gpu_and_readback": per_frame(t.gpu_s),
+            "precipitation": per_frame(t.precipitation_s),
+        },
     });
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())

@@ -34,6 +34,10 @@ enum Command {
     /// A COLREG encounter suite (`paper`, `imazu` or a file) under a controller: scores,
     /// `report.json`, `report.md` and trajectory pictures.
     Eval(eval::EvalArgs),
+    /// A scenario's camera frames (PNG) with COCO labels of the vessels in view, and a
+    /// video where ffmpeg is installed.
+    #[cfg(feature = "render")]
+    Render(crate::render::RenderArgs),
     /// Encounter suites: a seeded random one, written as a suite file.
     #[command(subcommand)]
     Suite(suite::SuiteCommand),
@@ -77,6 +81,8 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Bench(cmd)) => bench::run(cmd),
         Some(Command::TrainScene(args)) => train_scene::run(args),
         Some(Command::Eval(args)) => eval::run(args),
+        #[cfg(feature = "render")]
+        Some(Command::Render(args)) => crate::render::run(args),
         Some(Command::Suite(cmd)) => suite::run(cmd),
     }
 }

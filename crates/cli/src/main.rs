@@ -12,6 +12,8 @@ mod interrupt;
 mod ocean;
 mod output;
 mod png_file;
+#[cfg(feature = "render")]
+mod render;
 mod run;
 mod suite;
 mod terrain;

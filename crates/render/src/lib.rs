@@ -17,6 +17,7 @@
 //! image's top-left corner; pixel (i, j) covers [i, i + 1) × [j, j + 1).
 
 mod atmosphere;
+mod coco;
 mod error;
 mod labels;
 mod precipitation;
@@ -27,6 +28,9 @@ mod water;
 pub use atmosphere::{
     Atmosphere, NIGHT_ELEVATION_DEG, OPTICAL_DEPTH, air_mass, sun_direction, sun_transmittance,
 };
+pub use coco::{
+    BOAT_CATEGORY, CocoAnnotation, CocoCategory, CocoDataset, CocoImage, CocoInfo, Rle, rle_of,
+};
 pub use error::RenderError;
 pub use labels::{ImageBox, NEAR_PLANE, hull_box};
 pub use precipitation::{
@@ -34,8 +38,8 @@ pub use precipitation::{
 };
 #[cfg(feature = "gpu")]
 pub use raster::{
-    FOAM_FULL, FOAM_START, Frame, Label, Lamp, MIN_CONTRAST, Mesh, Rasteriser, SEA_COLOUR, SEA_ID,
-    Scene, Sea, labels,
+    FOAM_FULL, FOAM_START, Frame, Label, Lamp, MIN_CONTRAST, Mesh, Rasteriser, RenderTimings,
+    SEA_COLOUR, SEA_ID, Scene, Sea, labels,
 };
 pub use water::{
     EARTH_RADIUS, WaterGrid, WaterMesh, WaterVertex, curvature_drop, horizon_dip, horizon_distance,

@@ -177,6 +177,20 @@ const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// Where a rasteriser's time went, summed over its frames (wall clock, s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderTimings {
+    /// Frames rendered.
+    pub frames: u64,
+    /// Building the geometry on the CPU: the sea's grid sampled from its surface, the
+    /// meshes moved into the camera frame.
+    pub geometry_s: f64,
+    /// Uploading, drawing and reading the images back.
+    pub gpu_s: f64,
+    /// Rain and snow over the read-back image.
+    pub precipitation_s: f64,
+}
+
 /// A GPU buffer that grows to what a frame needs and is kept for the next.
 struct Growable {
     buffer: Option<wgpu::Buffer>,
@@ -229,6 +243,7 @@ pub struct Rasteriser {
     /// Bytes per row of the readback, padded to wgpu's copy alignment.
     row: u32,
     adapter: String,
+    timings: RenderTimings,
 }
 
 impl std::fmt::Debug for Rasteriser {
@@ -396,7 +411,13 @@ impl Rasteriser {
             readback,
             row,
             adapter: name,
+            timings: RenderTimings::default(),
         })
+    }
+
+    /// Where the time of the frames rendered so far went.
+    pub fn timings(&self) -> RenderTimings {
+        self.timings
     }
 
     /// The adapter's name (`llvmpipe …` for Mesa's software Vulkan).
@@ -419,7 +440,9 @@ impl Rasteriser {
                 SEA_ID - 1
             )));
         }
+        let started = std::time::Instant::now();
         let (vertices, indices) = self.geometry(pose, scene)?;
+        let drawn = std::time::Instant::now();
         let (w, h) = (self.spec.width, self.spec.height);
         let f = self.spec.focal_px();
         let a = &scene.atmosphere;
@@ -553,10 +576,16 @@ impl Rasteriser {
             }
         };
         self.readback.unmap();
+        let read = std::time::Instant::now();
         let mut frame = frame;
         if a.rain > 0.0 || a.snow > 0.0 {
             precipitate(&mut frame.rgba, w, h, a.rain, a.snow, scene.seed);
         }
+        let t = &mut self.timings;
+        t.frames += 1;
+        t.geometry_s += (drawn - started).as_secs_f64();
+        t.gpu_s += (read - drawn).as_secs_f64();
+        t.precipitation_s += read.elapsed().as_secs_f64();
         Ok(frame)
     }
 

@@ -114,6 +114,10 @@ pub enum SimError {
     /// A recording could not be written.
     #[error(transparent)]
     Recording(#[from] RecordingError),
+    /// A camera frame could not be rendered (no adapter, a failed device, a bad mesh).
+    #[cfg(feature = "render")]
+    #[error("rendering: {0}")]
+    Render(#[from] aeolus_render::RenderError),
 }
 
 /// The broad kind of a [`SimError`], for callers that map errors onto their own (Python's
@@ -126,7 +130,7 @@ pub enum ErrorKind {
     Asset,
     /// An action is invalid.
     Action,
-    /// Writing output failed.
+    /// Writing output (a recording, a rendered frame) failed.
     Output,
 }
 
@@ -152,6 +156,8 @@ impl SimError {
             Self::Vessel { .. } | Self::Policy { .. } => ErrorKind::Asset,
             Self::Action { .. } | Self::ActionCount { .. } => ErrorKind::Action,
             Self::Recording(_) => ErrorKind::Output,
+            #[cfg(feature = "render")]
+            Self::Render(_) => ErrorKind::Output,
         }
     }
 }

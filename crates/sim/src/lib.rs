@@ -29,12 +29,17 @@
 pub mod error;
 pub mod eval;
 pub mod fleet;
+#[cfg(feature = "render")]
+pub mod frames;
 pub mod ocean_report;
 pub mod picture;
 pub mod policy;
 pub mod recording;
 pub mod run;
 pub mod scenario_file;
+#[cfg(feature = "render")]
+pub use aeolus_render as render;
+pub use aeolus_sensors as sensors;
 pub use aeolus_task as task;
 pub mod terrain;
 pub mod training;

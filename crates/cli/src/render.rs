@@ -1,0 +1,287 @@
+//! `aeolus render`: a scenario's camera frames as PNG files with their labels in COCO
+//! format (`annotations.json`), and a video of them where ffmpeg is installed.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use aeolus_sim::frames::{CameraMount, FrameMaker, WorldCamera};
+use aeolus_sim::render::{BOAT_CATEGORY, CocoAnnotation, CocoDataset, rle_of};
+use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+use aeolus_sim::sensors::CameraSpec;
+use aeolus_sim::world::{Pilots, World, WorldModel};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use crate::error::{CliError, CliResult};
+use crate::png_file::write_png;
+
+/// Options of `aeolus render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Scenario TOML file. [default: the embedded crossing encounter]
+    scenario: Option<PathBuf>,
+    /// The camera: a vessel's name for its forward camera, or `chase:NAME` for a camera
+    /// following it (30 m astern, 10 m up). [default: the first vessel's forward camera]
+    #[arg(long, value_name = "NAME")]
+    camera: Option<String>,
+    /// Frames to render (fewer when the scenario ends first).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    frames: usize,
+    /// Physics steps between frames (the first frame is at t = 0).
+    #[arg(long, value_name = "K", default_value_t = 50)]
+    every: u64,
+    /// Output folder: frame_00000.png, … and annotations.json.
+    #[arg(long, value_name = "DIR", default_value = "frames")]
+    out: PathBuf,
+    /// Image width, pixels.
+    #[arg(long, value_name = "PX", default_value_t = 640)]
+    width: u32,
+    /// Image height, pixels.
+    #[arg(long, value_name = "PX", default_value_t = 480)]
+    height: u32,
+    /// Horizontal field of view, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = 90.0)]
+    fov: f64,
+    /// Also encode the frames as this video with ffmpeg (skipped, with a warning, where
+    /// ffmpeg is not installed).
+    #[arg(long, value_name = "OUT.mp4")]
+    video: Option<PathBuf>,
+    /// Seed of the run (overrides the scenario's).
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// What `aeolus render` prints.
+#[derive(Debug, Serialize)]
+struct RenderSummary {
+    frames: usize,
+    labels: usize,
+    out: String,
+    annotations: String,
+    video: Option<String>,
+    adapter: String,
+    width: u32,
+    height: u32,
+    /// Mean wall time of a frame's render and readback, ms (PNG encoding apart).
+    ms_per_frame: f64,
+    sim_time_s: f64,
+    wall_time_s: f64,
+    interrupted: bool,
+}
+
+/// The camera `choice` names in `world` (see [`RenderArgs::camera`]).
+fn camera_of(world: &World, choice: Option<&str>, spec: CameraSpec) -> CliResult<WorldCamera> {
+    let (chase, name) = match choice {
+        None => (false, None),
+        Some(c) => match c.strip_prefix("chase:") {
+            Some(name) => (true, Some(name)),
+            None => (false, Some(c)),
+        },
+    };
+    let vessel = match name {
+        None => 0,
+        Some(name) => world
+            .vessels
+            .iter()
+            .position(|v| v.name == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = world.vessels.iter().map(|v| v.name.as_str()).collect();
+                CliError::Usage(format!(
+                    "--camera {name}: no such vessel; the scenario's vessels are {names:?} (or chase:NAME)"
+                ))
+            })?,
+    };
+    let mount = if chase {
+        CameraMount::Chase {
+            vessel,
+            behind: 30.0,
+            above: 10.0,
+        }
+    } else {
+        CameraMount::Onboard { vessel }
+    };
+    Ok(WorldCamera { spec, mount })
+}
+
+pub fn run(args: RenderArgs) -> CliResult {
+    let (mut spec, base) = match &args.scenario {
+        Some(path) => (
+            load_scenario(path)?,
+            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        ),
+        None => (
+            parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
+            PathBuf::from("."),
+        ),
+    };
+    if let Some(seed) = args.seed {
+        spec.seed = seed;
+    }
+    if args.every == 0 {
+        return Err("invalid --every 0: allowed ≥ 1 step".into());
+    }
+    let camera_spec = CameraSpec {
+        width: args.width,
+        height: args.height,
+        fov_deg: args.fov,
+        ..CameraSpec::default()
+    };
+    camera_spec
+        .validate("camera")
+        .map_err(|e| CliError::Usage(format!("{e} (--width, --height, --fov)")))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::Usage(format!("cannot create `{}`: {e}", args.out.display())))?;
+    let model = WorldModel::compile(&spec, &base)?;
+    let mut world = World::new(model.clone(), spec.seed)?;
+    let mut pilots = Pilots::new(&model);
+    let camera = camera_of(&world, args.camera.as_deref(), camera_spec)?;
+    let mut maker = FrameMaker::new(&model, &camera.spec)?;
+    let total_steps = (spec.duration / spec.dt).round() as u64;
+    let frames = args.frames.min((total_steps / args.every + 1) as usize);
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(frames as u64).with_style(ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
+        )?)
+    };
+    let stop = crate::interrupt::stop_flag();
+    let mut coco = CocoDataset::new(format!(
+        "aeolus render of {}",
+        args.scenario
+            .as_ref()
+            .map_or("the default scenario".into(), |p| p.display().to_string())
+    ));
+    let started = Instant::now();
+    let (mut rendering, mut interrupted) = (0.0, false);
+    for k in 0..frames {
+        if k > 0 {
+            for _ in 0..args.every {
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    interrupted = true;
+                    break;
+                }
+                pilots.act(&mut world);
+                world.step();
+            }
+            if interrupted {
+                break;
+            }
+        }
+        let t0 = Instant::now();
+        let shot = maker.render(&world, &camera, spec.seed.wrapping_add(k as u64))?;
+        rendering += t0.elapsed().as_secs_f64();
+        let name = format!("frame_{k:05}.png");
+        let picture = aeolus_sim::picture::Picture {
+            width: shot.frame.width as usize,
+            height: shot.frame.height as usize,
+            rgb: shot
+                .frame
+                .rgba
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect(),
+        };
+        write_png(&picture, &args.out.join(&name))?;
+        let image = coco.add_image(name, shot.frame.width, shot.frame.height, world.time);
+        for (vessel, label) in &shot.labels {
+            let b = label.bbox;
+            coco.add_annotation(CocoAnnotation {
+                id: 0,
+                image_id: image,
+                category_id: BOAT_CATEGORY,
+                bbox: [b.min.x, b.min.y, b.max.x - b.min.x, b.max.y - b.min.y],
+                area: f64::from(label.visible_pixels),
+                segmentation: rle_of(
+                    &shot.frame.ids,
+                    shot.frame.width,
+                    shot.frame.height,
+                    label.id,
+                ),
+                iscrowd: 0,
+                truncated: b.truncated,
+                distance_m: label.distance,
+                contrast: label.contrast,
+                vessel: world.vessels[*vessel].name.clone(),
+            });
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let annotations = args.out.join("annotations.json");
+    std::fs::write(&annotations, serde_json::to_vec_pretty(&coco)?)
+        .map_err(|e| CliError::Usage(format!("cannot write `{}`: {e}", annotations.display())))?;
+    let done = coco.images.len();
+    let video = match &args.video {
+        Some(path) if done > 0 => {
+            encode_video(&args.out, path, 1.0 / (args.every as f64 * spec.dt))
+        }
+        _ => None,
+    };
+    let summary = RenderSummary {
+        frames: done,
+        labels: coco.annotations.len(),
+        out: args.out.display().to_string(),
+        annotations: annotations.display().to_string(),
+        video,
+        adapter: maker.adapter().to_string(),
+        width: camera.spec.width,
+        height: camera.spec.height,
+        ms_per_frame: if done > 0 {
+            1e3 * rendering / done as f64
+        } else {
+            0.0
+        },
+        sim_time_s: world.time,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        interrupted,
+    };
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    if interrupted {
+        return Err(CliError::Interrupted(format!(
+            "stopped at {:.2} s after {done} frames",
+            world.time
+        )));
+    }
+    Ok(())
+}
+
+/// Encodes `dir`'s frames as the video `path` at `fps` with ffmpeg; `None` (with a
+/// warning) where ffmpeg is missing or fails.
+fn encode_video(dir: &Path, path: &Path, fps: f64) -> Option<String> {
+    let status = std::process::Command::new("ffmpeg")
+        .args(["-y", "-loglevel", "error", "-framerate"])
+        .arg(format!("{fps}"))
+        .arg("-i")
+        .arg(dir.join("frame_%05d.png"))
+        .args([
+            "-pix_fmt",
+            "yuv420p",
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+        ])
+        .arg(path)
+        .status();
+    match status {
+        Ok(s) if s.success() => Some(path.display().to_string()),
+        Ok(s) => {
+            eprintln!(
+                "warning: ffmpeg failed ({s}); the frames are in {}",
+                dir.display()
+            );
+            None
+        }
+        Err(e) => {
+            eprintln!(
+                "warning: no video: ffmpeg could not be run ({e}); the frames are in {}",
+                dir.display()
+            );
+            None
+        }
+    }
+}

@@ -1,0 +1,226 @@
+//! End-to-end tests of `aeolus render`: the frames and their COCO labels, the boxes
+//! against the projection of the hull at its start pose, the masks against the areas, and
+//! the errors. (Rendered on Mesa's software Vulkan where there is no GPU.)
+
+use std::path::Path;
+use std::process::Command;
+
+use aeolus_hull::Vessel;
+use aeolus_sim::render::hull_box;
+use aeolus_sim::sensors::{CameraPose, CameraSpec};
+use glam::{DQuat, DVec3};
+
+fn aeolus(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_aeolus"))
+        .args(args)
+        .output()
+        .expect("the aeolus binary runs")
+}
+
+/// Two motorboats meeting head-on on still water, 200 m apart.
+const HEAD_ON: &str = r#"
+seed = 3
+dt = 0.02
+duration = 4.0
+
+[[vessels]]
+name = "ego"
+vessel = "motorboat"
+start = { x = -100.0, y = 20.0, z = -0.45, heading_deg = 0.0, speed = 5.0 }
+controller = { kind = "autopilot", speed = 5.0 }
+waypoints = [[300.0, 20.0]]
+
+[[vessels]]
+name = "target"
+vessel = "motorboat"
+start = { x = 100.0, y = 20.0, z = -0.45, heading_deg = 180.0, speed = 5.0 }
+controller = { kind = "autopilot", speed = 5.0 }
+waypoints = [[-300.0, 20.0]]
+"#;
+
+fn scenario(dir: &Path) -> String {
+    let path = dir.join("head_on.toml");
+    std::fs::write(&path, HEAD_ON).unwrap();
+    path.display().to_string()
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("aeolus-cli-render-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Decodes COCO's uncompressed RLE: the number of pixels set.
+fn rle_pixels(counts: &[serde_json::Value]) -> u64 {
+    counts
+        .iter()
+        .skip(1)
+        .step_by(2)
+        .map(|c| c.as_u64().unwrap())
+        .sum()
+}
+
+#[test]
+fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
+    let dir = temp("boxes");
+    let out = dir.join("frames");
+    let run = aeolus(&[
+        "render",
+        &scenario(&dir),
+        "--frames",
+        "3",
+        "--every",
+        "50",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--fov",
+        "40",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(summary["frames"], 3);
+    let coco: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("annotations.json")).unwrap()).unwrap();
+    let images = coco["images"].as_array().unwrap();
+    assert_eq!(images.len(), 3);
+    for (k, image) in images.iter().enumerate() {
+        let file = out.join(image["file_name"].as_str().unwrap());
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(file).unwrap()));
+        let info = decoder.read_info().unwrap().info().clone();
+        assert_eq!((info.width, info.height), (320, 240));
+        assert!((image["sim_time_s"].as_f64().unwrap() - k as f64).abs() < 1e-9);
+    }
+    assert_eq!(coco["categories"][0]["name"], "boat");
+    let annotations = coco["annotations"].as_array().unwrap();
+    // The target, dead ahead in every frame (the ego's own hull is not labelled).
+    assert_eq!(annotations.len(), 3, "{annotations:?}");
+    for a in annotations {
+        assert_eq!(a["vessel"], "target");
+        assert_eq!(a["category_id"], 9);
+        let seg = &a["segmentation"];
+        assert_eq!(seg["size"], serde_json::json!([240, 320]));
+        let counts = seg["counts"].as_array().unwrap();
+        let total: u64 = counts.iter().map(|c| c.as_u64().unwrap()).sum();
+        assert_eq!(total, 320 * 240);
+        assert_eq!(rle_pixels(counts), a["area"].as_f64().unwrap() as u64);
+        assert!(a["area"].as_f64().unwrap() > 0.0);
+    }
+    // Frame 0 is the start: the box is the projection of the target's hull at its start
+    // pose from the ego's forward camera.
+    let hull = Vessel::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/hulls/motorboat.toml"),
+    )
+    .unwrap();
+    let spec = CameraSpec {
+        width: 320,
+        height: 240,
+        fov_deg: 40.0,
+        ..CameraSpec::default()
+    };
+    let f32_exact = |v: f64| f64::from(v as f32);
+    let ego_cog = DVec3::new(-100.0, 20.0, f32_exact(-0.45)) + hull.cog;
+    let camera = CameraPose::mounted(&spec, ego_cog, 0.0);
+    let turn = DQuat::from_rotation_z(std::f64::consts::PI);
+    let target: Vec<DVec3> = hull
+        .mesh
+        .vertices
+        .iter()
+        .map(|&v| DVec3::new(100.0, 20.0, f32_exact(-0.45)) + turn * v)
+        .collect();
+    let expected = hull_box(&spec, &camera, &target, &hull.mesh.triangles, Some(0.0)).unwrap();
+    let b: Vec<f64> = annotations[0]["bbox"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let want = [
+        expected.min.x,
+        expected.min.y,
+        expected.max.x - expected.min.x,
+        expected.max.y - expected.min.y,
+    ];
+    for k in 0..4 {
+        assert!(
+            (b[k] - want[k]).abs() < 0.01,
+            "box {b:?}, projected {want:?}"
+        );
+    }
+    // Head-on and centred: the box straddles the image's middle column.
+    assert!(b[0] < 160.0 && b[0] + b[2] > 160.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_chase_camera_labels_the_vessel_it_follows() {
+    let dir = temp("chase");
+    let out = dir.join("frames");
+    let run = aeolus(&[
+        "render",
+        &scenario(&dir),
+        "--camera",
+        "chase:ego",
+        "--frames",
+        "1",
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let coco: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("annotations.json")).unwrap()).unwrap();
+    let names: Vec<&str> = coco["annotations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a["vessel"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"ego"), "{names:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_render_options_are_named() {
+    let dir = temp("errors");
+    let path = scenario(&dir);
+    let out = dir.join("frames");
+    for (flags, message) in [
+        (vec!["--camera", "nobody"], "no such vessel"),
+        (vec!["--every", "0"], "--every"),
+        (vec!["--fov", "0"], "fov_deg"),
+        (vec!["--width", "0"], "width"),
+    ] {
+        let mut args = vec![
+            "render",
+            path.as_str(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend(flags.iter());
+        let run = aeolus(&args);
+        assert_eq!(run.status.code(), Some(2), "{flags:?}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains(message), "{flags:?}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
