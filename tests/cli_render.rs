@@ -224,3 +224,83 @@ fn bad_render_options_are_named() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_dataset_follows_the_curriculum_into_three_coco_splits() {
+    let dir = temp("dataset");
+    let run = aeolus(&[
+        "dataset",
+        "--limit",
+        "6",
+        "--vessels",
+        "motorboat,workboat",
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--seed",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(summary["images"], 6);
+    let mut shots = Vec::new();
+    for split in ["train", "val", "test"] {
+        let path = dir.join("annotations").join(format!("{split}.json"));
+        let coco: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+        for image in coco["images"].as_array().unwrap() {
+            let shot = &image["shot"];
+            assert_eq!(shot["split"], split);
+            assert!(dir.join(image["file_name"].as_str().unwrap()).exists());
+            // Dawn, Beaufort 1, 5 lengths off at 5°: the vessel is seen, its box about
+            // the image's centre (the camera is tilted onto it).
+            let boxes: Vec<&serde_json::Value> = coco["annotations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|a| a["image_id"] == image["id"])
+                .collect();
+            assert_eq!(boxes.len(), 1, "{shot}");
+            let b = &boxes[0]["bbox"];
+            let centre = [
+                b[0].as_f64().unwrap() + 0.5 * b[2].as_f64().unwrap(),
+                b[1].as_f64().unwrap() + 0.5 * b[3].as_f64().unwrap(),
+            ];
+            assert!(
+                (centre[0] - 80.0).abs() < 12.0 && (centre[1] - 60.0).abs() < 12.0,
+                "{centre:?}"
+            );
+            assert_eq!(boxes[0]["vessel"], shot["vessel"]);
+            shots.push(shot.clone());
+        }
+    }
+    shots.sort_by_key(|s| s["index"].as_u64().unwrap());
+    let order: Vec<(String, f64)> = shots
+        .iter()
+        .map(|s| {
+            (
+                s["vessel"].as_str().unwrap().to_string(),
+                s["azimuth_deg"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let expected: Vec<(String, f64)> = [0.0, 45.0, 90.0]
+        .iter()
+        .flat_map(|&a| [("motorboat".to_string(), a), ("workboat".to_string(), a)])
+        .collect();
+    assert_eq!(order, expected);
+    for s in &shots {
+        assert_eq!(s["condition"], "dawn");
+        assert_eq!(s["beaufort"], 1.0);
+        assert_eq!(s["distance_lengths"], 5.0);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -38,6 +38,10 @@ enum Command {
     /// video where ffmpeg is installed.
     #[cfg(feature = "render")]
     Render(crate::render::RenderArgs),
+    /// Synthetic detection images with COCO labels on the paper's curriculum (Fig. 5),
+    /// split 0.8 / 0.1 / 0.1 into train, val and test.
+    #[cfg(feature = "render")]
+    Dataset(crate::dataset::DatasetArgs),
     /// Encounter suites: a seeded random one, written as a suite file.
     #[command(subcommand)]
     Suite(suite::SuiteCommand),
@@ -83,6 +87,8 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Eval(args)) => eval::run(args),
         #[cfg(feature = "render")]
         Some(Command::Render(args)) => crate::render::run(args),
+        #[cfg(feature = "render")]
+        Some(Command::Dataset(args)) => crate::dataset::run(args),
         Some(Command::Suite(cmd)) => suite::run(cmd),
     }
 }

@@ -5,6 +5,8 @@
 
 mod bench;
 mod cli;
+#[cfg(feature = "render")]
+mod dataset;
 mod error;
 mod eval;
 mod hull;

@@ -63,6 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let camera = CameraPose {
                 position: DVec3::new(0.0, 0.0, 3.0),
                 heading: *heading,
+                tilt: 0.0,
             };
             // (vessel, metres ahead, metres to port, heading relative to the camera's, colour)
             let placed = [

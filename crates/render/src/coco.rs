@@ -49,6 +49,9 @@ pub struct CocoImage {
     pub height: u32,
     /// The simulated time it shows, s (not COCO's).
     pub sim_time_s: f64,
+    /// The curriculum's shot it is, for a synthetic dataset (not COCO's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shot: Option<crate::Shot>,
 }
 
 /// One vessel in one image.
@@ -132,6 +135,7 @@ impl CocoDataset {
             width,
             height,
             sim_time_s,
+            shot: None,
         });
         id
     }

@@ -18,6 +18,7 @@
 
 mod atmosphere;
 mod coco;
+mod dataset;
 mod error;
 mod labels;
 mod precipitation;
@@ -30,6 +31,10 @@ pub use atmosphere::{
 };
 pub use coco::{
     BOAT_CATEGORY, CocoAnnotation, CocoCategory, CocoDataset, CocoImage, CocoInfo, Rle, rle_of,
+};
+pub use dataset::{
+    AZIMUTHS_DEG, BEAUFORT, Condition, DISTANCES_IN_LENGTHS, INCLINATIONS_DEG, Shot, Split,
+    beaufort_wind_speed, paper_curriculum,
 };
 pub use error::RenderError;
 pub use labels::{ImageBox, NEAR_PLANE, hull_box};

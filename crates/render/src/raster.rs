@@ -135,7 +135,7 @@ pub struct Label {
 /// the threshold that defines the visibility — a vessel beyond the visibility is not seen.
 pub const MIN_CONTRAST: f64 = 0.02;
 
-/// Uniforms of `raster.wgsl` (176 bytes).
+/// Uniforms of `raster.wgsl` (192 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct FrameUniform {
@@ -146,6 +146,7 @@ struct FrameUniform {
     focal: f32,
     cloud: f32,
     sun: [f32; 4],
+    up: [f32; 4],
     sunlight: [f32; 4],
     sun_disc: [f32; 4],
     zenith: [f32; 4],
@@ -460,6 +461,10 @@ impl Rasteriser {
             focal: f as f32,
             cloud: a.cloud_cover as f32,
             sun: [sun.x as f32, sun.y as f32, sun.z as f32, 0.0],
+            up: {
+                let u = to_camera(pose, DVec3::Z);
+                [u.x as f32, u.y as f32, u.z as f32, 0.0]
+            },
             sunlight: rgb(a.sunlight),
             sun_disc: rgb(a.sun_disc),
             zenith: rgb(a.zenith),

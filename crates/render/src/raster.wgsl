@@ -15,6 +15,8 @@ struct Frame {
     cloud: f32,
     // Unit vector toward the sun, camera frame (w unused).
     sun: vec4<f32>,
+    // The world's up, camera frame (w unused): (0, −1, 0) for a level camera.
+    up: vec4<f32>,
     sunlight: vec4<f32>,
     sun_disc: vec4<f32>,
     zenith: vec4<f32>,
@@ -66,13 +68,10 @@ struct FragmentOut {
     @location(1) id: u32,
 };
 
-// Up in the camera frame (its y axis points down).
-const UP: vec3<f32> = vec3<f32>(0.0, -1.0, 0.0);
-
 // The sky's colour along the unit direction `dir`: a gradient from the horizon's colour to
 // the zenith's, the glow of the sun around it, and its disc when `disc`.
 fn sky(dir: vec3<f32>, disc: bool) -> vec3<f32> {
-    let up = dot(dir, UP);
+    let up = dot(dir, frame.up.xyz);
     let t = pow(clamp(up, 0.0, 1.0), 0.4);
     var c = mix(frame.horizon.rgb, frame.zenith.rgb, t);
     let mu = max(dot(dir, frame.sun.xyz), 0.0);
@@ -122,14 +121,17 @@ fn fs_main(v: VertexOut) -> FragmentOut {
         // Seen from below its local tangent plane (a far back face), the sea shows its
         // level normal.
         if (dot(n, view) < 0.0) {
-            n = UP;
+            n = frame.up.xyz;
         }
         let cos_view = clamp(dot(n, view), 0.0, 1.0);
         // Schlick's Fresnel reflectance of water (n = 1.33: F0 = 0.02).
         let fresnel = 0.02 + 0.98 * pow(1.0 - cos_view, 5.0);
         var r = reflect(-view, n);
         // A ray reflected down into the sea would meet another wave: mirror it up.
-        r.y = -abs(r.y);
+        let below = dot(r, frame.up.xyz);
+        if (below < 0.0) {
+            r -= 2.0 * below * frame.up.xyz;
+        }
         let reflected = sky(r, false);
         // The sun's glitter: its reflection, spread by the slopes finer than the grid.
         let glint = frame.sunlight.rgb * 30.0 * pow(max(dot(r, sun), 0.0), 700.0) * (1.0 - frame.cloud);

@@ -100,12 +100,31 @@ impl WaterGrid {
         let height = (pose.position.z - level).max(0.1);
         let far = horizon_distance(height);
         // The nearest water in view: where the image's bottom edge meets the sea, halved
-        // for the waves and the margin.
+        // for the waves and the margin (the whole disc under a camera tilted to see it).
         let f = spec.focal_px();
         let half_v = (0.5 * spec.height as f64 / f).atan();
-        let near = (0.5 * height / half_v.tan()).clamp(0.2, 0.5 * far);
-        let half_h = (0.5 * spec.width as f64 / f).atan() + self.margin_deg.to_radians();
-        let half_h = half_h.min(std::f64::consts::PI);
+        let lowest = half_v + pose.tilt;
+        let near = if lowest < 0.5 * std::f64::consts::PI {
+            (0.5 * height / lowest.tan()).clamp(0.2, 0.5 * far)
+        } else {
+            0.2
+        };
+        // The bearings in view: those of the image's corners, wider at the bottom of a
+        // tilted image (up to straight sideways when it looks down past its half-field).
+        let (x, y) = (0.5 * spec.width as f64 / f, 0.5 * spec.height as f64 / f);
+        let (st, ct) = pose.tilt.sin_cos();
+        let widest = [-y, y]
+            .iter()
+            .map(|&down| {
+                let ahead = ct - down * st;
+                if ahead > 1e-6 {
+                    (x / ahead).atan()
+                } else {
+                    std::f64::consts::FRAC_PI_2
+                }
+            })
+            .fold(0.0, f64::max);
+        let half_h = (widest + self.margin_deg.to_radians()).min(std::f64::consts::PI);
         let ratio = (far / near).powf(1.0 / (rings - 1) as f64);
         let step = 2.0 * half_h / (bearings - 1) as f64;
         let mut points = Vec::with_capacity(rings * bearings);

@@ -29,6 +29,7 @@ fn a_broadside_hull_has_its_closed_form_box() {
     let pose = CameraPose {
         position: DVec3::new(0.0, 0.0, 2.0),
         heading: 0.0,
+        tilt: 0.0,
     };
     let (near, far) = (98.7, 101.3);
     let (v, t) = block(DVec3::new(near, -4.0, -0.5), DVec3::new(far, 4.0, 1.0));
@@ -67,6 +68,7 @@ fn hulls_out_of_view_are_truncated_or_have_no_box() {
     let pose = CameraPose {
         position: DVec3::new(0.0, 0.0, 2.0),
         heading: 0.0,
+        tilt: 0.0,
     };
     // Alongside to starboard, from 20 m behind to 20 m ahead.
     let (v, t) = block(DVec3::new(-20.0, -12.0, -0.5), DVec3::new(20.0, -10.0, 1.0));
@@ -106,7 +108,7 @@ proptest! {
         length in 2.0f64..40.0, beam in 1.0f64..10.0, height in 0.5f64..20.0,
     ) {
         let spec = spec();
-        let pose = CameraPose { position: DVec3::new(0.0, 0.0, 2.0), heading };
+        let pose = CameraPose { position: DVec3::new(0.0, 0.0, 2.0), heading, tilt: 0.0 };
         let lo = DVec3::new(x, y, -1.0);
         let (v, t) = block(lo, lo + DVec3::new(length, beam, height));
         let Some(b) = hull_box(&spec, &pose, &v, &t, Some(0.0)) else {

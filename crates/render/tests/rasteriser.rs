@@ -29,6 +29,7 @@ fn pose() -> CameraPose {
     CameraPose {
         position: DVec3::new(1000.0, -2000.0, 2.0),
         heading: 0.4,
+        tilt: 0.0,
     }
 }
 
@@ -261,23 +262,37 @@ fn the_horizon_lies_where_eq_31_puts_it() {
         ..CameraSpec::default()
     };
     let f = spec.focal_px();
-    for height in [4.0, 30.0, 100.0] {
+    for (height, tilt) in [
+        (4.0, 0.0),
+        (30.0, 0.0),
+        (100.0, 0.0),
+        (30.0, 0.003),
+        (100.0, -0.002),
+    ] {
         let pose = CameraPose {
             position: DVec3::new(0.0, 0.0, height),
             heading: 1.0,
+            tilt,
         };
         let weather = Weather::default();
         let s = scene(&[], &FLAT, &weather);
         let frame = Rasteriser::new(&spec).unwrap().render(&pose, &s).unwrap();
-        let expected = 0.5 * spec.height as f64 + f * horizon_dip(height).tan();
-        for u in [0, spec.width / 2, spec.width - 1] {
+        // Tilted down by τ, the camera sees the horizon's dip √(2h/R) at τ less (in the
+        // middle column; a tilted camera's horizon bows away from it toward the edges).
+        let expected = 0.5 * spec.height as f64 + f * (horizon_dip(height) - tilt).tan();
+        let columns: &[u32] = if tilt == 0.0 {
+            &[0, spec.width / 2, spec.width - 1]
+        } else {
+            &[spec.width / 2]
+        };
+        for &u in columns {
             // The first sea pixel down the column: its top edge is the horizon's row.
             let row = (0..spec.height)
                 .find(|&v| frame.ids[(v * spec.width + u) as usize] == SEA_ID)
                 .unwrap() as f64;
             assert!(
                 (row - expected).abs() <= 1.0,
-                "h = {height} m, column {u}: the horizon at row {row}, eq. (31) puts it at {expected:.2}"
+                "h = {height} m, tilt {tilt}, column {u}: the horizon at row {row}, eq. (31) puts it at {expected:.2}"
             );
             assert!(
                 (0..row as u32).all(|v| frame.ids[(v * spec.width + u) as usize] == 0),
@@ -285,6 +300,59 @@ fn the_horizon_lies_where_eq_31_puts_it() {
             );
         }
     }
+}
+
+#[test]
+fn a_tilted_camera_draws_a_vessel_in_the_box_of_its_projected_hull() {
+    let spec = spec();
+    let mut r = Rasteriser::new(&spec).unwrap();
+    // 40 m up, looking down 25° at a boat 86 m ahead (where the axis meets the sea).
+    let pose = CameraPose {
+        position: DVec3::new(0.0, 0.0, 40.0),
+        heading: 0.3,
+        tilt: 25f64.to_radians(),
+    };
+    let range = 40.0 / 25f64.to_radians().tan();
+    let (s, c) = pose.heading.sin_cos();
+    let (v, t) = block(DVec3::new(-4.0, -1.3, -0.6), DVec3::new(4.0, 1.3, 1.4));
+    let v: Vec<DVec3> = v
+        .into_iter()
+        .map(|p| {
+            DVec3::new(
+                range * c + c * p.x - s * p.y,
+                range * s + s * p.x + c * p.y,
+                p.z,
+            )
+        })
+        .collect();
+    let meshes = [Mesh {
+        vertices: &v,
+        triangles: &t,
+        colour: [0.8, 0.8, 0.75],
+        id: 4,
+    }];
+    let scene = scene(&meshes, &FLAT, &Weather::default());
+    let frame = r.render(&pose, &scene).unwrap();
+    let drawn = pixel_box(&frame.ids, spec.width, 4).unwrap();
+    let projected = hull_box(&spec, &pose, &v, &t, Some(0.0)).unwrap();
+    let expected = [
+        projected.min.x,
+        projected.min.y,
+        projected.max.x,
+        projected.max.y,
+    ];
+    for k in 0..4 {
+        assert!(
+            (drawn[k] - expected[k]).abs() <= 1.0,
+            "drawn {drawn:?}, projected {expected:?}"
+        );
+    }
+    // It is near the image's centre, where the tilted axis points.
+    let centre = 0.5 * (projected.min + projected.max);
+    assert!(
+        (centre.y - 0.5 * spec.height as f64).abs() < 10.0,
+        "{centre}"
+    );
 }
 
 #[test]

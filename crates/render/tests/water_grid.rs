@@ -60,6 +60,7 @@ fn every_vertex_lies_on_the_surface_less_the_curvature_out_to_the_horizon() {
     let pose = CameraPose {
         position: DVec3::new(300.0, -120.0, level + 4.0),
         heading: 2.0,
+        tilt: 0.0,
     };
     let mesh = grid.mesh(&spec(), &pose, &SWELL, level);
     assert_eq!(mesh.vertices.len(), grid.rings * grid.bearings);
@@ -95,6 +96,7 @@ fn the_grid_spans_the_field_of_view_and_its_margins_and_smooths_only_far_normals
     let pose = CameraPose {
         position: DVec3::new(0.0, 0.0, 3.0),
         heading: 0.3,
+        tilt: 0.0,
     };
     let spec = spec();
     let mesh = grid.mesh(&spec, &pose, &SWELL, 0.0);

@@ -73,13 +73,16 @@ impl CameraSpec {
     }
 }
 
-/// Where the camera is and which way it looks (heading only: stabilised).
+/// Where the camera is and which way it looks: stabilised in roll, turned to a heading and
+/// tilted down by `tilt` (0 for the vessels' level forward cameras).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraPose {
     /// Optical centre, world frame, m.
     pub position: DVec3,
     /// Heading of the optical axis, rad counterclockwise from east.
     pub heading: f64,
+    /// Depression of the optical axis below the horizontal, rad (positive looks down).
+    pub tilt: f64,
 }
 
 impl CameraPose {
@@ -90,7 +93,19 @@ impl CameraPose {
         Self {
             position: cog + DVec3::new(c * m[0] - s * m[1], s * m[0] + c * m[1], m[2]),
             heading,
+            tilt: 0.0,
         }
+    }
+
+    /// The camera's axes in the world frame: right, down and forward (the optical axis).
+    pub fn axes(&self) -> [DVec3; 3] {
+        let (s, c) = self.heading.sin_cos();
+        let (st, ct) = self.tilt.sin_cos();
+        let level = DVec3::new(c, s, 0.0);
+        let right = DVec3::new(s, -c, 0.0);
+        let down = -ct * DVec3::Z - st * level;
+        let forward = ct * level - st * DVec3::Z;
+        [right, down, forward]
     }
 
     /// Camera-frame coordinates of a world point: (right, down, forward), m.
@@ -99,7 +114,11 @@ impl CameraPose {
         let (s, c) = self.heading.sin_cos();
         let forward = c * d.x + s * d.y;
         let left = -s * d.x + c * d.y;
-        DVec3::new(-left, -d.z, forward)
+        if self.tilt == 0.0 {
+            return DVec3::new(-left, -d.z, forward);
+        }
+        let (st, ct) = self.tilt.sin_cos();
+        DVec3::new(-left, -ct * d.z - st * forward, ct * forward - st * d.z)
     }
 
     /// The pixel (u right, v down from the top-left corner) of a world point, if in front.
@@ -121,10 +140,8 @@ impl CameraPose {
         let f = spec.focal_px();
         let right = (px.x - 0.5 * spec.width as f64) / f;
         let down = (px.y - 0.5 * spec.height as f64) / f;
-        let (s, c) = self.heading.sin_cos();
-        // forward = (c, s, 0), left = (−s, c, 0), up = z.
-        let dir = DVec3::new(c, s, 0.0) - DVec3::new(-s, c, 0.0) * right - DVec3::Z * down;
-        dir.normalize()
+        let [r, d, forward] = self.axes();
+        (forward + r * right + d * down).normalize()
     }
 }
 

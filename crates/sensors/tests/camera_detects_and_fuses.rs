@@ -27,6 +27,7 @@ fn camera_at_origin() -> CameraPose {
     CameraPose {
         position: DVec3::ZERO,
         heading: 0.0,
+        tilt: 0.0,
     }
 }
 
@@ -36,6 +37,7 @@ fn projection_and_pixel_rays_invert_each_other() {
     let cam = CameraPose {
         position: DVec3::new(3.0, -2.0, 1.5),
         heading: 0.7,
+        tilt: 0.0,
     };
     for p in [
         DVec3::new(50.0, 30.0, 0.0),
@@ -55,6 +57,43 @@ fn projection_and_pixel_rays_invert_each_other() {
         cam.project(&spec, cam.position - (ahead - cam.position))
             .is_none()
     );
+}
+
+#[test]
+fn a_tilted_camera_sees_the_point_its_axis_points_at_in_the_centre_and_keeps_the_horizon_level() {
+    let spec = CameraSpec::default();
+    for tilt in [0.2f64, -0.1, 0.9] {
+        let cam = CameraPose {
+            position: DVec3::new(3.0, -2.0, 40.0),
+            heading: 0.7,
+            tilt,
+        };
+        // The axes are orthonormal and right-handed (right × down = forward).
+        let [r, d, f] = cam.axes();
+        assert!((r.cross(d) - f).length() < 1e-12);
+        assert!(r.z.abs() < 1e-15, "no roll: the right axis stays level");
+        // A point on the axis, `tilt` below the horizontal along the heading, is the centre.
+        let along = DVec3::new(
+            0.7f64.cos() * tilt.cos(),
+            0.7f64.sin() * tilt.cos(),
+            -tilt.sin(),
+        );
+        let c = cam.project(&spec, cam.position + 30.0 * along).unwrap();
+        assert!(
+            (c - DVec2::new(640.0, 360.0)).length() < 1e-9,
+            "{tilt}: {c}"
+        );
+        // A level point dead ahead sits f·tan(tilt) above the centre.
+        let level = cam.position + 500.0 * DVec3::new(0.7f64.cos(), 0.7f64.sin(), 0.0);
+        let px = cam.project(&spec, level).unwrap();
+        assert!((px.y - (360.0 - spec.focal_px() * tilt.tan())).abs() < 1e-9);
+        for p in [DVec3::new(50.0, 30.0, 0.0), DVec3::new(200.0, 150.0, -3.0)] {
+            if let Some(px) = cam.project(&spec, p) {
+                let ray = cam.pixel_ray(&spec, px);
+                assert!((ray - (p - cam.position).normalize()).length() < 1e-9);
+            }
+        }
+    }
 }
 
 #[test]

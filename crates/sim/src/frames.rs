@@ -64,6 +64,7 @@ impl WorldCamera {
                     above,
                 ),
                 heading,
+                tilt: 0.0,
             },
         }
     }
@@ -232,17 +233,12 @@ impl FrameMaker {
                 id: i as u32 + 1,
             })
             .collect();
-        meshes.extend(
-            self.terrain
-                .iter()
-                .enumerate()
-                .map(|(k, t)| Mesh {
-                    vertices: &t.vertices,
-                    triangles: &t.triangles,
-                    colour: t.colour,
-                    id: n + 1 + k as u32,
-                }),
-        );
+        meshes.extend(self.terrain.iter().enumerate().map(|(k, t)| Mesh {
+            vertices: &t.vertices,
+            triangles: &t.triangles,
+            colour: t.colour,
+            id: n + 1 + k as u32,
+        }));
         let scene = Scene {
             meshes: &meshes,
             lamps: &[],

@@ -26,6 +26,8 @@
 
 #![warn(missing_docs)]
 
+#[cfg(feature = "render")]
+pub mod dataset;
 pub mod error;
 pub mod eval;
 pub mod fleet;
