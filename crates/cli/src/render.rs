@@ -5,11 +5,10 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aeolus_sim::frames::{CameraMount, FrameMaker, WorldCamera};
+use aeolus_sim::frames::{FramesOptions, scenario_frames};
 use aeolus_sim::render::{BOAT_CATEGORY, CocoAnnotation, CocoDataset, rle_of};
 use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
 use aeolus_sim::sensors::CameraSpec;
-use aeolus_sim::world::{Pilots, World, WorldModel};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -74,40 +73,6 @@ struct RenderSummary {
     interrupted: bool,
 }
 
-/// The camera `choice` names in `world` (see [`RenderArgs::camera`]).
-fn camera_of(world: &World, choice: Option<&str>, spec: CameraSpec) -> CliResult<WorldCamera> {
-    let (chase, name) = match choice {
-        None => (false, None),
-        Some(c) => match c.strip_prefix("chase:") {
-            Some(name) => (true, Some(name)),
-            None => (false, Some(c)),
-        },
-    };
-    let vessel = match name {
-        None => 0,
-        Some(name) => world
-            .vessels
-            .iter()
-            .position(|v| v.name == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = world.vessels.iter().map(|v| v.name.as_str()).collect();
-                CliError::Usage(format!(
-                    "--camera {name}: no such vessel; the scenario's vessels are {names:?} (or chase:NAME)"
-                ))
-            })?,
-    };
-    let mount = if chase {
-        CameraMount::Chase {
-            vessel,
-            behind: 30.0,
-            above: 10.0,
-        }
-    } else {
-        CameraMount::Onboard { vessel }
-    };
-    Ok(WorldCamera { spec, mount })
-}
-
 pub fn run(args: RenderArgs) -> CliResult {
     let (mut spec, base) = match &args.scenario {
         Some(path) => (
@@ -136,11 +101,6 @@ pub fn run(args: RenderArgs) -> CliResult {
         .map_err(|e| CliError::Usage(format!("{e} (--width, --height, --fov)")))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Usage(format!("cannot create `{}`: {e}", args.out.display())))?;
-    let model = WorldModel::compile(&spec, &base)?;
-    let mut world = World::new(model.clone(), spec.seed)?;
-    let mut pilots = Pilots::new(&model);
-    let camera = camera_of(&world, args.camera.as_deref(), camera_spec)?;
-    let mut maker = FrameMaker::new(&model, &camera.spec)?;
     let total_steps = (spec.duration / spec.dt).round() as u64;
     let frames = args.frames.min((total_steps / args.every + 1) as usize);
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
@@ -150,7 +110,6 @@ pub fn run(args: RenderArgs) -> CliResult {
             "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
         )?)
     };
-    let stop = crate::interrupt::stop_flag();
     let mut coco = CocoDataset::new(format!(
         "aeolus render of {}",
         args.scenario
@@ -158,25 +117,16 @@ pub fn run(args: RenderArgs) -> CliResult {
             .map_or("the default scenario".into(), |p| p.display().to_string())
     ));
     let started = Instant::now();
-    let (mut rendering, mut interrupted) = (0.0, false);
-    for k in 0..frames {
-        if k > 0 {
-            for _ in 0..args.every {
-                if stop.load(std::sync::atomic::Ordering::Relaxed) {
-                    interrupted = true;
-                    break;
-                }
-                pilots.act(&mut world);
-                world.step();
-            }
-            if interrupted {
-                break;
-            }
-        }
-        let t0 = Instant::now();
-        let shot = maker.render(&world, &camera, spec.seed.wrapping_add(k as u64))?;
-        rendering += t0.elapsed().as_secs_f64();
-        let name = format!("frame_{k:05}.png");
+    let mut write_error = None;
+    let options = FramesOptions {
+        camera: args.camera.as_deref(),
+        spec: camera_spec,
+        frames,
+        every: args.every,
+        stop: Some(crate::interrupt::stop_flag()),
+    };
+    let (run, maker) = scenario_frames(&spec, &base, &options, |world, shot| {
+        let name = format!("frame_{:05}.png", coco.images.len());
         let picture = aeolus_sim::picture::Picture {
             width: shot.frame.width as usize,
             height: shot.frame.height as usize,
@@ -187,7 +137,13 @@ pub fn run(args: RenderArgs) -> CliResult {
                 .flat_map(|p| [p[0], p[1], p[2]])
                 .collect(),
         };
-        write_png(&picture, &args.out.join(&name))?;
+        if let Err(e) = write_png(&picture, &args.out.join(&name)) {
+            write_error = Some(e);
+            return Err(aeolus_sim::SimError::invalid(
+                "out",
+                "a frame could not be written",
+            ));
+        }
         let image = coco.add_image(name, shot.frame.width, shot.frame.height, world.time);
         for (vessel, label) in &shot.labels {
             let b = label.bbox;
@@ -211,8 +167,14 @@ pub fn run(args: RenderArgs) -> CliResult {
             });
         }
         bar.inc(1);
-    }
+        Ok(())
+    })
+    .map_err(|e| match write_error.take() {
+        Some(w) => CliError::from(w),
+        None => CliError::from(e),
+    })?;
     bar.finish_and_clear();
+    let interrupted = run.interrupted;
     let annotations = args.out.join("annotations.json");
     std::fs::write(&annotations, serde_json::to_vec_pretty(&coco)?)
         .map_err(|e| CliError::Usage(format!("cannot write `{}`: {e}", annotations.display())))?;
@@ -230,14 +192,17 @@ pub fn run(args: RenderArgs) -> CliResult {
         annotations: annotations.display().to_string(),
         video,
         adapter: maker.adapter().to_string(),
-        width: camera.spec.width,
-        height: camera.spec.height,
-        ms_per_frame: if done > 0 {
-            1e3 * rendering / done as f64
-        } else {
-            0.0
+        width: args.width,
+        height: args.height,
+        ms_per_frame: {
+            let t = maker.timings();
+            if t.frames > 0 {
+                1e3 * (t.geometry_s + t.gpu_s + t.precipitation_s) / t.frames as f64
+            } else {
+                0.0
+            }
         },
-        sim_time_s: world.time,
+        sim_time_s: run.sim_time_s,
         wall_time_s: started.elapsed().as_secs_f64(),
         interrupted,
     };
@@ -245,7 +210,7 @@ pub fn run(args: RenderArgs) -> CliResult {
     if interrupted {
         return Err(CliError::Interrupted(format!(
             "stopped at {:.2} s after {done} frames",
-            world.time
+            run.sim_time_s
         )));
     }
     Ok(())

@@ -44,6 +44,8 @@ pyo3::create_exception!(
 pub struct Scene {
     scene: TrainingScene,
     batch: StepBatch,
+    /// The camera renderer, made by the first `camera_frame` (a step never waits on it).
+    frames: Option<aeolus_sim::frames::FrameMaker>,
 }
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -105,7 +107,11 @@ impl Scene {
         let base = PathBuf::from(base);
         let (scene, batch) =
             pool::run(py, || build(&spec, &base))?.map_err(|e| sim_error(py, e))?;
-        Ok(Self { scene, batch })
+        Ok(Self {
+            scene,
+            batch,
+            frames: None,
+        })
     }
 
     /// Number of agents.
@@ -263,6 +269,61 @@ impl Scene {
         PyArray1::from_vec(py, picture.rgb)
             .reshape([picture.height, picture.width, 3])
             .map_err(value_error)
+    }
+
+    /// What agent `agent`'s camera sees now: its forward camera, or with `chase` one 30 m
+    /// astern and 10 m up. Returns (rgb uint8 (height, width, 3), labels): one dict per
+    /// vessel in view with `vessel` (its agent index), `bbox` [x, y, width, height]
+    /// (pixels), `truncated`,
+    /// `visible_pixels`, `distance_m` and `contrast` (the fog's). Drawn on wgpu (Mesa's
+    /// software Vulkan where there is no GPU); the renderer is made by the first call.
+    #[pyo3(signature = (agent = 0, width = 640, height = 480, fov_deg = 90.0, chase = false))]
+    fn camera_frame<'py>(
+        &mut self,
+        py: Python<'py>,
+        agent: usize,
+        width: u32,
+        height: u32,
+        fov_deg: f64,
+        chase: bool,
+    ) -> PyResult<PyFrame<'py>> {
+        use aeolus_sim::frames::{CHASE_ABOVE, CHASE_BEHIND, CameraMount, FrameMaker, WorldCamera};
+        if agent >= self.scene.len() {
+            return Err(value_error(format!(
+                "agent {agent}: allowed 0 to {}",
+                self.scene.len() - 1
+            )));
+        }
+        let spec = aeolus_sim::sensors::CameraSpec {
+            width,
+            height,
+            fov_deg,
+            ..Default::default()
+        };
+        spec.validate("camera").map_err(value_error)?;
+        let camera = WorldCamera {
+            spec,
+            mount: if chase {
+                CameraMount::Chase {
+                    vessel: agent,
+                    behind: CHASE_BEHIND,
+                    above: CHASE_ABOVE,
+                }
+            } else {
+                CameraMount::Onboard { vessel: agent }
+            },
+        };
+        let (scene, frames) = (&self.scene, &mut self.frames);
+        let shot = pool::run(py, || -> Result<_, SimError> {
+            let stale = frames.as_ref().is_none_or(|f| f.spec() != &spec);
+            if stale {
+                *frames = Some(FrameMaker::new(&scene.world.model, &spec)?);
+            }
+            let maker = frames.as_mut().expect("made above");
+            maker.render(&scene.world, &camera, scene.world.steps)
+        })?
+        .map_err(|e| sim_error(py, e))?;
+        frame_to_py(py, &shot, None)
     }
 
     /// Per-agent totals (episodes, waypoints reached, collision ends, truncations, ...) as
@@ -503,6 +564,112 @@ fn evaluate_json(
 
 /// Sets the number of worker threads (0: one per core; results are the same for any
 /// count). Each process, a forked one included, has its own pool.
+/// A camera frame as Python sees it: (rgb uint8 (height, width, 3), labels), one dict per
+/// vessel in view (`vessel` its index, `name` where `names` are given, `bbox` [x, y,
+/// width, height] in pixels, `truncated`, `visible_pixels`, `distance_m`, `contrast`).
+type PyFrame<'py> = (Bound<'py, PyArray3<u8>>, Bound<'py, pyo3::types::PyList>);
+
+fn frame_to_py<'py>(
+    py: Python<'py>,
+    shot: &aeolus_sim::frames::CameraFrame,
+    names: Option<&[String]>,
+) -> PyResult<PyFrame<'py>> {
+    let labels = pyo3::types::PyList::empty(py);
+    for (vessel, label) in &shot.labels {
+        let d = PyDict::new(py);
+        let b = label.bbox;
+        d.set_item("vessel", vessel)?;
+        if let Some(names) = names {
+            d.set_item("name", &names[*vessel])?;
+        }
+        d.set_item(
+            "bbox",
+            [b.min.x, b.min.y, b.max.x - b.min.x, b.max.y - b.min.y],
+        )?;
+        d.set_item("truncated", b.truncated)?;
+        d.set_item("visible_pixels", label.visible_pixels)?;
+        d.set_item("distance_m", label.distance)?;
+        d.set_item("contrast", label.contrast)?;
+        labels.append(d)?;
+    }
+    let (w, h) = (shot.frame.width as usize, shot.frame.height as usize);
+    let rgb: Vec<u8> = shot
+        .frame
+        .rgba
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    let image = PyArray1::from_vec(py, rgb)
+        .reshape([h, w, 3])
+        .map_err(value_error)?;
+    Ok((image, labels))
+}
+
+/// The frames of a scenario's camera (`aeolus render`'s, in memory): `scenario` a TOML
+/// file (None: the embedded default), `camera` a vessel's name or `chase:NAME` (None: the
+/// first vessel's forward camera), a frame at t = 0 and every `every` physics steps,
+/// `frames` of them at most.
+#[pyfunction]
+#[pyo3(signature = (scenario = None, camera = None, frames = 1, every = 50, width = 640, height = 480, fov_deg = 90.0))]
+#[allow(clippy::too_many_arguments)]
+fn render_scenario<'py>(
+    py: Python<'py>,
+    scenario: Option<&str>,
+    camera: Option<&str>,
+    frames: usize,
+    every: u64,
+    width: u32,
+    height: u32,
+    fov_deg: f64,
+) -> PyResult<Bound<'py, pyo3::types::PyList>> {
+    use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+    let spec = aeolus_sim::sensors::CameraSpec {
+        width,
+        height,
+        fov_deg,
+        ..Default::default()
+    };
+    let run = || -> Result<_, SimError> {
+        let (scenario_spec, base) = match scenario {
+            Some(path) => {
+                let path = Path::new(path);
+                (
+                    load_scenario(path)?,
+                    path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+                )
+            }
+            None => (
+                parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
+                PathBuf::from("."),
+            ),
+        };
+        let names: Vec<String> = scenario_spec
+            .vessels
+            .iter()
+            .map(|v| v.name.clone())
+            .collect();
+        let mut shots = Vec::new();
+        let options = aeolus_sim::frames::FramesOptions {
+            camera,
+            spec,
+            frames,
+            every,
+            stop: None,
+        };
+        aeolus_sim::frames::scenario_frames(&scenario_spec, &base, &options, |_, shot| {
+            shots.push(shot);
+            Ok(())
+        })?;
+        Ok((names, shots))
+    };
+    let (names, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
+    let out = pyo3::types::PyList::empty(py);
+    for shot in &shots {
+        out.append(frame_to_py(py, shot, Some(&names))?)?;
+    }
+    Ok(out)
+}
+
 #[pyfunction]
 fn set_threads(threads: usize) -> PyResult<()> {
     if threads > 1024 {
@@ -552,6 +719,7 @@ fn _aeolus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPolicy>()?;
     m.add_class::<PyEncounter>()?;
     m.add_function(wrap_pyfunction!(set_threads, m)?)?;
+    m.add_function(wrap_pyfunction!(render_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_json, m)?)?;
     m.add_function(wrap_pyfunction!(compact_sea_json, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_policies, m)?)?;

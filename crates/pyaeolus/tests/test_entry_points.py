@@ -26,13 +26,13 @@ def test_sb3_make_vec_env_builds_waypoint_envs():
     assert rewards.shape == (4,) and len(infos) == 4
     # SB3 asked for rgb_array, and the envs took it.
     frames = venv.get_images()
-    assert len(frames) == 4 and frames[0].shape == (400, 400, 3)
+    assert len(frames) == 4 and frames[0].shape == (480, 640, 3)
     venv.close()
 
 
-def test_rgb_array_is_a_top_view_that_follows_the_vessel():
-    env = gym.make("aeolus/Waypoint-v0", render_mode="rgb_array", sea={"calm": {}})
-    assert env.metadata["render_modes"] == ["rgb_array"]
+def test_top_view_follows_the_vessel():
+    env = gym.make("aeolus/Waypoint-v0", render_mode="top_view", sea={"calm": {}})
+    assert env.metadata["render_modes"] == ["rgb_array", "top_view"]
     assert env.metadata["render_fps"] == 10
     env.reset(seed=0)
     first = env.render()
@@ -56,6 +56,41 @@ def test_rgb_array_is_a_top_view_that_follows_the_vessel():
     assert bad.value.key == "render_mode"
 
 
+def test_rgb_array_is_the_vessels_camera_and_a_step_does_not_draw():
+    env = gym.make("aeolus/Waypoint-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.shape == (480, 640, 3)
+    # A level camera: sky above the middle row, sea below it, bluer above than the sea.
+    sky, sea = frame[:100].reshape(-1, 3).mean(axis=0), frame[300:].reshape(-1, 3).mean(axis=0)
+    assert sky[2] > sky[0] and not np.allclose(sky, sea, atol=10)
+    for _ in range(30):
+        env.step(np.array([1.0, 0.0]))
+    assert not np.array_equal(frame, env.render()), "3 s on and the sea did not move"
+    # Any size, and a chase camera that sees the vessel it follows (vessel 0).
+    small, labels = env.unwrapped.camera_frame(width=160, height=120, chase=True)
+    assert small.shape == (120, 160, 3)
+    assert [label["vessel"] for label in labels] == [0]
+    x, y, w, h = labels[0]["bbox"]
+    assert 0 <= x < x + w <= 160 and 0 <= y < y + h <= 120 and labels[0]["visible_pixels"] > 0
+
+
+def test_aeolus_render_returns_a_scenarios_frames_and_labels():
+    import pathlib
+
+    head_on = pathlib.Path(__file__).resolve().parents[3] / "assets" / "scenarios" / "head_on.toml"
+    frames = aeolus.render(str(head_on), frames=3, every=500, width=320, height=240)
+    assert len(frames) == 3
+    for rgb, labels in frames:
+        assert rgb.shape == (240, 320, 3) and rgb.dtype == np.uint8
+        assert all(label["name"] == "target" for label in labels)
+    # The target closes head-on: its box grows as the range falls.
+    widths = [labels[0]["bbox"][2] for _, labels in frames if labels]
+    assert len(widths) >= 2 and widths == sorted(widths), widths
+    with pytest.raises(aeolus.ConfigError, match="no such vessel"):
+        aeolus.render(str(head_on), camera="nobody")
+
+
 def test_the_parallel_env_and_vec_env_render_the_whole_scene():
     vec = aeolus.VecEnv(grid=2, agents_per_area=1, render_mode="rgb_array")
     vec.reset(seed=0)
@@ -64,6 +99,9 @@ def test_the_parallel_env_and_vec_env_render_the_whole_scene():
     par = aeolus.parallel_env(grid=2, agents_per_area=1, render_mode="rgb_array")
     par.reset(seed=0)
     assert par.render().shape == (800, 800, 3)
+    # And any agent's camera.
+    assert vec.camera_frame(3, width=64, height=48)[0].shape == (48, 64, 3)
+    assert par.camera_frame("agent_2", width=64, height=48)[0].shape == (48, 64, 3)
 
 
 def test_make_vec_gives_one_vec_env_of_independent_areas():

@@ -43,7 +43,49 @@ pub struct WorldCamera {
     pub mount: CameraMount,
 }
 
+/// Distance astern of a chase camera, m.
+pub const CHASE_BEHIND: f64 = 30.0;
+/// Height of a chase camera above the still water, m.
+pub const CHASE_ABOVE: f64 = 10.0;
+
 impl WorldCamera {
+    /// The camera `choice` names in `world`: a vessel's name for its forward camera,
+    /// `chase:NAME` for one following it ([`CHASE_BEHIND`] astern, [`CHASE_ABOVE`] up);
+    /// `None` for the first vessel's forward camera.
+    pub fn named(world: &World, choice: Option<&str>, spec: CameraSpec) -> Result<Self, SimError> {
+        let (chase, name) = match choice {
+            None => (false, None),
+            Some(c) => match c.strip_prefix("chase:") {
+                Some(name) => (true, Some(name)),
+                None => (false, Some(c)),
+            },
+        };
+        let vessel = match name {
+            None => 0,
+            Some(name) => world
+                .vessels
+                .iter()
+                .position(|v| v.name == name)
+                .ok_or_else(|| {
+                    let names: Vec<&str> = world.vessels.iter().map(|v| v.name.as_str()).collect();
+                    SimError::invalid(
+                        "camera",
+                        format!("`{name}`: no such vessel; the scenario's vessels are {names:?} (or chase:NAME)"),
+                    )
+                })?,
+        };
+        let mount = if chase {
+            CameraMount::Chase {
+                vessel,
+                behind: CHASE_BEHIND,
+                above: CHASE_ABOVE,
+            }
+        } else {
+            CameraMount::Onboard { vessel }
+        };
+        Ok(Self { spec, mount })
+    }
+
     /// The vessel the camera is on or follows.
     pub fn vessel(&self) -> usize {
         match self.mount {
@@ -182,6 +224,11 @@ impl FrameMaker {
         self.rasteriser.adapter()
     }
 
+    /// The camera intrinsics it draws.
+    pub fn spec(&self) -> &CameraSpec {
+        self.rasteriser.spec()
+    }
+
     /// Where the time of the frames rendered so far went.
     pub fn timings(&self) -> aeolus_render::RenderTimings {
         self.rasteriser.timings()
@@ -269,4 +316,84 @@ impl FrameMaker {
             labels,
         })
     }
+}
+
+/// What [`scenario_frames`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FramesRun {
+    /// Frames rendered.
+    pub frames: usize,
+    /// Simulated time at the end, s.
+    pub sim_time_s: f64,
+    /// Stopped by the `stop` flag.
+    pub interrupted: bool,
+}
+
+/// Which frames [`scenario_frames`] renders.
+#[derive(Clone, Copy, Debug)]
+pub struct FramesOptions<'a> {
+    /// The camera, as [`WorldCamera::named`] reads it (None: the first vessel's forward
+    /// camera).
+    pub camera: Option<&'a str>,
+    /// Its intrinsics.
+    pub spec: CameraSpec,
+    /// Frames at most (fewer when the scenario ends first).
+    pub frames: usize,
+    /// Physics steps between frames, at least 1.
+    pub every: u64,
+    /// Checked every step: when set, the run stops.
+    pub stop: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+/// Runs the scenario `spec` (files relative to `base`) and hands `on_frame` the frame of
+/// the camera of `options` at t = 0 and every `every` physics steps after. Returns the
+/// frame maker too, for its adapter and timings.
+pub fn scenario_frames(
+    spec: &crate::world::ScenarioSpec,
+    base: &std::path::Path,
+    options: &FramesOptions<'_>,
+    mut on_frame: impl FnMut(&World, CameraFrame) -> Result<(), SimError>,
+) -> Result<(FramesRun, FrameMaker), SimError> {
+    let FramesOptions {
+        camera,
+        spec: camera_spec,
+        frames,
+        every,
+        stop,
+    } = *options;
+    use crate::world::Pilots;
+    if every == 0 {
+        return Err(SimError::invalid("every", "0: allowed ≥ 1 physics step"));
+    }
+    camera_spec.validate("camera")?;
+    let model = WorldModel::compile(spec, base)?;
+    let mut world = World::new(model.clone(), spec.seed)?;
+    let mut pilots = Pilots::new(&model);
+    let camera = WorldCamera::named(&world, camera, camera_spec)?;
+    let mut maker = FrameMaker::new(&model, &camera.spec)?;
+    let total_steps = (spec.duration / spec.dt).round() as u64;
+    let frames = frames.min((total_steps / every + 1) as usize);
+    let stopped = || stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed));
+    let mut run = FramesRun {
+        frames: 0,
+        sim_time_s: 0.0,
+        interrupted: false,
+    };
+    'frames: for k in 0..frames {
+        if k > 0 {
+            for _ in 0..every {
+                if stopped() {
+                    run.interrupted = true;
+                    break 'frames;
+                }
+                pilots.act(&mut world);
+                world.step();
+            }
+        }
+        let shot = maker.render(&world, &camera, spec.seed.wrapping_add(k as u64))?;
+        on_frame(&world, shot)?;
+        run.frames += 1;
+    }
+    run.sim_time_s = world.time;
+    Ok((run, maker))
 }

@@ -38,8 +38,30 @@ __all__ = [
     "load_policy",
     "make_spaces",
     "parallel_env",
+    "render",
     "set_threads",
 ]
+
+
+def render(
+    scenario: str | None = None,
+    *,
+    camera: str | None = None,
+    frames: int = 1,
+    every: int = 50,
+    width: int = 640,
+    height: int = 480,
+    fov_deg: float = 90.0,
+):
+    """A scenario's camera frames, as `aeolus render` draws them, in memory: a list of
+    (rgb uint8 (height, width, 3), labels) at t = 0 and every `every` physics steps.
+    `scenario` is a TOML file (None: the embedded default); `camera` a vessel's name for
+    its forward camera or `chase:NAME` (None: the first vessel's). Each label is a dict:
+    `vessel` (index), `name`, `bbox` [x, y, width, height] in pixels, `truncated`,
+    `visible_pixels`, `distance_m`, `contrast`."""
+    from ._aeolus import render_scenario
+
+    return render_scenario(None if scenario is None else str(scenario), camera, frames, every, width, height, fov_deg)
 
 
 def parallel_env(config=None, **overrides):

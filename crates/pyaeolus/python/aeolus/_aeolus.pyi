@@ -18,6 +18,7 @@ __all__ = [
     "builtin_policy",
     "compact_sea_json",
     "evaluate_json",
+    "render_scenario",
     "set_threads",
 ]
 
@@ -73,6 +74,11 @@ class Scene:
     def stats_json(self) -> str: ...
     def render(self, pixels: int = 400, area: int | None = None) -> npt.NDArray[np.uint8]:
         """A top view of the scene (or of one area), uint8 (pixels, pixels, 3), north up."""
+    def camera_frame(
+        self, agent: int = 0, width: int = 640, height: int = 480, fov_deg: float = 90.0, chase: bool = False
+    ) -> tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]:
+        """What agent `agent`'s forward camera (or a chase camera) sees: rgb uint8 (height,
+        width, 3) and a label per vessel in view (`vessel`, `bbox` [x, y, w, h], ...)."""
 
 @final
 class Encounter:
@@ -117,6 +123,17 @@ def builtin_policy(name: str) -> bytes:
 
 def evaluate_json(suite: str, own: str = "autopilot", repeat: int = 1, seed: int = 0) -> str:
     """A COLREG encounter suite run under `own`; the report as JSON."""
+
+def render_scenario(
+    scenario: str | None = None,
+    camera: str | None = None,
+    frames: int = 1,
+    every: int = 50,
+    width: int = 640,
+    height: int = 480,
+    fov_deg: float = 90.0,
+) -> list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]:
+    """A scenario's camera frames and their labels, a frame every `every` physics steps."""
 
 def set_threads(threads: int) -> None:
     """Worker threads (0: one per core); each process, a forked one included, has its own pool."""

@@ -36,13 +36,15 @@ class WaypointEnv(gym.Env):
 
     Args:
         config: a TOML file, a dict of `TrainingSpec` keys, or None.
-        render_mode: None, or "rgb_array": `render()` returns a top view of the area
+        render_mode: None; "rgb_array": `render()` returns the vessel's forward camera
+            frame (`camera_frame`), uint8 (480, 640, 3), drawn on wgpu (Mesa's software
+            Vulkan where there is no GPU); or "top_view": a top view of the area
             (`Scene.render`), uint8 (400, 400, 3), north up.
         **overrides: keys that replace those of `config` and of this environment's
             defaults (one area, one agent, no island).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}
+    metadata = {"render_modes": ["rgb_array", "top_view"], "render_fps": RENDER_FPS}
     _defaults: dict[str, Any] = {"grid": 1, "agents_per_area": 1, "islands": False}
 
     def __init__(self, config: Any = None, render_mode: str | None = None, **overrides: Any) -> None:
@@ -84,12 +86,24 @@ class WaypointEnv(gym.Env):
         return obs.copy(), float(out["rewards"][0]), terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
-        """The top view of the agent's area as it stands (with `render_mode="rgb_array"`;
-        None otherwise)."""
-        if self.render_mode != "rgb_array":
+        """The vessel's camera frame (`render_mode="rgb_array"`), the top view of its area
+        (`"top_view"`), or None without a render mode. A step never draws: only this does."""
+        if self.render_mode is None:
             return None
         with self._guard.call("render"):
-            return self.scene.render(RENDER_PIXELS, 0)
+            if self.render_mode == "top_view":
+                return self.scene.render(RENDER_PIXELS, 0)
+            return self.scene.camera_frame(0)[0]
+
+    def camera_frame(
+        self, width: int = 640, height: int = 480, fov_deg: float = 90.0, chase: bool = False
+    ) -> tuple[np.ndarray, list[dict[str, Any]]]:
+        """What the vessel's forward camera (or, with `chase`, a camera 30 m astern and 10 m
+        up) sees now: rgb uint8 (height, width, 3) and a label per vessel in view (`vessel`,
+        `bbox` [x, y, width, height] in pixels, `truncated`, `visible_pixels`,
+        `distance_m`, `contrast`), whatever the render mode."""
+        with self._guard.call("camera_frame"):
+            return self.scene.camera_frame(0, width, height, fov_deg, chase)
 
     def close(self) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""

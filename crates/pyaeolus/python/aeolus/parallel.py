@@ -97,6 +97,14 @@ class AeolusParallelEnv(ParallelEnv):
         with self._guard.call("render"):
             return self.scene.render(2 * RENDER_PIXELS, None)
 
+    def camera_frame(
+        self, agent: str, width: int = 640, height: int = 480, fov_deg: float = 90.0, chase: bool = False
+    ) -> tuple[np.ndarray, list[dict[str, Any]]]:
+        """What agent `agent`'s (by name) forward camera, or a chase camera, sees now: rgb
+        uint8 (height, width, 3) and a label per vessel in view (`Scene.camera_frame`)."""
+        with self._guard.call("camera_frame"):
+            return self.scene.camera_frame(self.possible_agents.index(agent), width, height, fov_deg, chase)
+
     def close(self) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()

@@ -156,6 +156,14 @@ class VecEnv(VectorEnv):
             pixels = RENDER_PIXELS if self.config["grid"] == 1 else 2 * RENDER_PIXELS
             return (self.scene.render(pixels, None),)
 
+    def camera_frame(
+        self, agent: int = 0, width: int = 640, height: int = 480, fov_deg: float = 90.0, chase: bool = False
+    ) -> tuple[np.ndarray, list[dict[str, Any]]]:
+        """What agent `agent`'s forward camera (or a chase camera) sees now: rgb uint8
+        (height, width, 3) and a label per vessel in view (`Scene.camera_frame`)."""
+        with self._guard.call("camera_frame"):
+            return self.scene.camera_frame(agent, width, height, fov_deg, chase)
+
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()
