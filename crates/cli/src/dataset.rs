@@ -6,9 +6,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use aeolus_sim::dataset::{DatasetMaker, builtin_names};
-use aeolus_sim::render::{
-    BOAT_CATEGORY, CocoAnnotation, CocoDataset, Split, paper_curriculum, rle_of,
-};
+use aeolus_sim::render::{CocoDataset, Split, paper_curriculum};
 use aeolus_sim::sensors::CameraSpec;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -127,21 +125,8 @@ pub fn run(args: DatasetArgs) -> CliResult {
         let set = &mut sets[shot.split as usize];
         let image = set.add_image(name, frame.width, frame.height, shot.sea_time);
         set.images.last_mut().expect("just added").shot = Some(shot.clone());
-        for label in labels {
-            let b = label.bbox;
-            set.add_annotation(CocoAnnotation {
-                id: 0,
-                image_id: image,
-                category_id: BOAT_CATEGORY,
-                bbox: [b.min.x, b.min.y, b.max.x - b.min.x, b.max.y - b.min.y],
-                area: f64::from(label.visible_pixels),
-                segmentation: rle_of(&frame.ids, frame.width, frame.height, label.id),
-                iscrowd: 0,
-                truncated: b.truncated,
-                distance_m: label.distance,
-                contrast: label.contrast,
-                vessel: shot.vessel.clone(),
-            });
+        for label in &labels {
+            set.add_label(image, label, &frame, shot.vessel.clone());
         }
         bar.inc(1);
     }

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use aeolus_sim::frames::{FramesOptions, scenario_frames};
-use aeolus_sim::render::{BOAT_CATEGORY, CocoAnnotation, CocoDataset, rle_of};
-use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+use aeolus_sim::render::CocoDataset;
+use aeolus_sim::scenario_file::scenario_or_default;
 use aeolus_sim::sensors::CameraSpec;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -74,16 +74,7 @@ struct RenderSummary {
 }
 
 pub fn run(args: RenderArgs) -> CliResult {
-    let (mut spec, base) = match &args.scenario {
-        Some(path) => (
-            load_scenario(path)?,
-            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        ),
-        None => (
-            parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
-            PathBuf::from("."),
-        ),
-    };
+    let (mut spec, base) = scenario_or_default(args.scenario.as_deref())?;
     if let Some(seed) = args.seed {
         spec.seed = seed;
     }
@@ -146,25 +137,12 @@ pub fn run(args: RenderArgs) -> CliResult {
         }
         let image = coco.add_image(name, shot.frame.width, shot.frame.height, world.time);
         for (vessel, label) in &shot.labels {
-            let b = label.bbox;
-            coco.add_annotation(CocoAnnotation {
-                id: 0,
-                image_id: image,
-                category_id: BOAT_CATEGORY,
-                bbox: [b.min.x, b.min.y, b.max.x - b.min.x, b.max.y - b.min.y],
-                area: f64::from(label.visible_pixels),
-                segmentation: rle_of(
-                    &shot.frame.ids,
-                    shot.frame.width,
-                    shot.frame.height,
-                    label.id,
-                ),
-                iscrowd: 0,
-                truncated: b.truncated,
-                distance_m: label.distance,
-                contrast: label.contrast,
-                vessel: world.vessels[*vessel].name.clone(),
-            });
+            coco.add_label(
+                image,
+                label,
+                &shot.frame,
+                world.vessels[*vessel].name.clone(),
+            );
         }
         bar.inc(1);
         Ok(())

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use aeolus_sim::run::{RunOptions, run_scenario_with};
-use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
+use aeolus_sim::scenario_file::scenario_or_default;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -42,16 +42,7 @@ pub struct RunArgs {
 }
 
 pub fn run(args: RunArgs) -> CliResult {
-    let (mut spec, base) = match &args.scenario {
-        Some(path) => (
-            load_scenario(path)?,
-            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        ),
-        None => (
-            parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
-            PathBuf::from("."),
-        ),
-    };
+    let (mut spec, base) = scenario_or_default(args.scenario.as_deref())?;
     if let Some(d) = args.duration {
         let longest = aeolus_sim::world::model::MAX_DURATION;
         crate::cli::check_flag("--duration", d, 0.0, longest, " s")?;

@@ -622,7 +622,6 @@ fn render_scenario<'py>(
     height: u32,
     fov_deg: f64,
 ) -> PyResult<Bound<'py, pyo3::types::PyList>> {
-    use aeolus_sim::scenario_file::{DEFAULT_SCENARIO, load_scenario, parse_scenario};
     let spec = aeolus_sim::sensors::CameraSpec {
         width,
         height,
@@ -630,19 +629,8 @@ fn render_scenario<'py>(
         ..Default::default()
     };
     let run = || -> Result<_, SimError> {
-        let (scenario_spec, base) = match scenario {
-            Some(path) => {
-                let path = Path::new(path);
-                (
-                    load_scenario(path)?,
-                    path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-                )
-            }
-            None => (
-                parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
-                PathBuf::from("."),
-            ),
-        };
+        let (scenario_spec, base) =
+            aeolus_sim::scenario_file::scenario_or_default(scenario.map(Path::new))?;
         let names: Vec<String> = scenario_spec
             .vessels
             .iter()

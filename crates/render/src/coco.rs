@@ -140,6 +140,32 @@ impl CocoDataset {
         id
     }
 
+    /// Adds the annotation of `label`, a vessel called `vessel` in `frame` (its box, its
+    /// mask from the frame's ids, its visible pixels as the area); returns its id.
+    #[cfg(feature = "gpu")]
+    pub fn add_label(
+        &mut self,
+        image_id: u64,
+        label: &crate::Label,
+        frame: &crate::Frame,
+        vessel: impl Into<String>,
+    ) -> u64 {
+        let b = label.bbox;
+        self.add_annotation(CocoAnnotation {
+            id: 0,
+            image_id,
+            category_id: BOAT_CATEGORY,
+            bbox: [b.min.x, b.min.y, b.max.x - b.min.x, b.max.y - b.min.y],
+            area: f64::from(label.visible_pixels),
+            segmentation: rle_of(&frame.ids, frame.width, frame.height, label.id),
+            iscrowd: 0,
+            truncated: b.truncated,
+            distance_m: label.distance,
+            contrast: label.contrast,
+            vessel: vessel.into(),
+        })
+    }
+
     /// Adds an annotation (its `id` is set here); returns its id.
     pub fn add_annotation(&mut self, mut annotation: CocoAnnotation) -> u64 {
         annotation.id = self.annotations.len() as u64 + 1;

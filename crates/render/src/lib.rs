@@ -26,6 +26,18 @@ mod precipitation;
 mod raster;
 mod water;
 
+/// Hull paints, linear RGB: white, orange, red, navy, grey, ochre, green (the world's
+/// vessels take them in turn, the dataset's at random).
+pub const HULL_PAINTS: [[f32; 3]; 7] = [
+    [0.85, 0.85, 0.82],
+    [0.80, 0.32, 0.08],
+    [0.55, 0.08, 0.06],
+    [0.10, 0.18, 0.40],
+    [0.45, 0.45, 0.45],
+    [0.75, 0.62, 0.15],
+    [0.08, 0.30, 0.15],
+];
+
 pub use atmosphere::{
     Atmosphere, NIGHT_ELEVATION_DEG, OPTICAL_DEPTH, air_mass, sun_direction, sun_transmittance,
 };

@@ -10,8 +10,8 @@ use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{HullForceParams, Vessel};
 use aeolus_ocean::{Ocean, OceanParams, WaterSurface};
 use aeolus_render::{
-    Atmosphere, Frame, Label, Lamp, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, Shot, WaterGrid,
-    labels,
+    Atmosphere, Frame, HULL_PAINTS, Label, Lamp, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, Shot,
+    WaterGrid, labels,
 };
 use aeolus_sensors::{CameraPose, CameraSpec};
 use glam::{DQuat, DVec3};
@@ -26,17 +26,6 @@ pub const DATASET_FETCH: f64 = 5_000.0;
 /// Lowest camera above the still water, m (a view at 5° of a small vessel 5 lengths off
 /// would put the camera under the crests).
 pub const MIN_CAMERA_HEIGHT: f64 = 1.5;
-
-/// Hull colours a shot draws from, linear RGB.
-const PAINTS: [[f32; 3]; 7] = [
-    [0.85, 0.85, 0.82],
-    [0.80, 0.32, 0.08],
-    [0.55, 0.08, 0.06],
-    [0.10, 0.18, 0.40],
-    [0.45, 0.45, 0.45],
-    [0.75, 0.62, 0.15],
-    [0.08, 0.30, 0.15],
-];
 
 /// A built-in vessel as the dataset shows it: its hull floating at its draft.
 struct Model {
@@ -175,7 +164,7 @@ impl DatasetMaker {
         let meshes = [Mesh {
             vertices: &vertices,
             triangles: &model.vessel.mesh.triangles,
-            colour: PAINTS[rng.random_range(0..PAINTS.len())],
+            colour: HULL_PAINTS[rng.random_range(0..HULL_PAINTS.len())],
             id: 1,
         }];
         let atmosphere = Atmosphere::from_weather(&shot.condition.weather());

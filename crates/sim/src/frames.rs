@@ -5,7 +5,8 @@
 //! view ([`aeolus_render::labels`]).
 
 use aeolus_render::{
-    Atmosphere, Frame, Label, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, WaterGrid, labels,
+    Atmosphere, Frame, HULL_PAINTS, Label, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, WaterGrid,
+    labels,
 };
 use aeolus_sensors::{CameraPose, CameraSpec};
 use glam::DVec3;
@@ -123,16 +124,6 @@ pub struct CameraFrame {
     /// onboard camera is mounted on.
     pub labels: Vec<(usize, Label)>,
 }
-
-/// Hull colours, linear RGB, by vessel index (round the list).
-const HULL_COLOURS: [[f32; 3]; 6] = [
-    [0.85, 0.85, 0.82],
-    [0.80, 0.32, 0.08],
-    [0.55, 0.08, 0.06],
-    [0.10, 0.18, 0.40],
-    [0.45, 0.45, 0.45],
-    [0.75, 0.62, 0.15],
-];
 
 /// The terrain's colours, linear RGB, by height: sand to 1.5 m, grass to 15 m, rock above.
 const TERRAIN_BANDS: [(f64, [f32; 3]); 3] = [
@@ -276,7 +267,7 @@ impl FrameMaker {
             .map(|(i, vertices)| Mesh {
                 vertices,
                 triangles: &world.vessels[i].vessel.mesh.triangles,
-                colour: HULL_COLOURS[i % HULL_COLOURS.len()],
+                colour: HULL_PAINTS[i % HULL_PAINTS.len()],
                 id: i as u32 + 1,
             })
             .collect();

@@ -22,6 +22,23 @@ pub fn load_scenario(path: &Path) -> Result<ScenarioSpec, SimError> {
     load_toml(path)
 }
 
+/// The scenario of the file `path` and the folder its relative paths start from, or with
+/// no file the embedded default ([`DEFAULT_SCENARIO`]) and the working directory.
+pub fn scenario_or_default(
+    path: Option<&Path>,
+) -> Result<(ScenarioSpec, std::path::PathBuf), SimError> {
+    Ok(match path {
+        Some(path) => (
+            load_scenario(path)?,
+            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        ),
+        None => (
+            parse_scenario(DEFAULT_SCENARIO, "default scenario")?,
+            std::path::PathBuf::from("."),
+        ),
+    })
+}
+
 /// Parses TOML of any configuration type (unknown keys are errors where the type says
 /// so); `origin` names the file in errors.
 pub fn parse_toml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, SimError> {
