@@ -304,3 +304,75 @@ fn the_dataset_follows_the_curriculum_into_three_coco_splits() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Frame 0 of `scenario` (TOML text) at 320 × 240 through a 40° lens: its RGB bytes and
+/// its number of labels.
+fn first_frame(dir: &Path, name: &str, scenario: &str) -> (Vec<u8>, usize) {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, scenario).unwrap();
+    let out = dir.join(name);
+    let run = aeolus(&[
+        "render",
+        path.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--fov",
+        "40",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(out.join("frame_00000.png")).unwrap(),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut rgb = vec![0; reader.output_buffer_size().unwrap()];
+    reader.next_frame(&mut rgb).unwrap();
+    let coco: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("annotations.json")).unwrap()).unwrap();
+    (rgb, coco["annotations"].as_array().unwrap().len())
+}
+
+#[test]
+fn at_night_a_vessel_is_seen_by_its_navigation_lights() {
+    let dir = temp("night");
+    let mean = |rgb: &[u8]| rgb.iter().map(|&c| f64::from(c)).sum::<f64>() / rgb.len() as f64;
+    let (day, _) = first_frame(&dir, "day", HEAD_ON);
+    let (night, labels) = first_frame(
+        &dir,
+        "night",
+        &format!("{HEAD_ON}\n[weather]\ntime_of_day = 0.5\n"),
+    );
+    // The night is darker than the day; the lamps are what shines in it — the target
+    // meets us head-on, so both its sidelights face the camera.
+    assert!(
+        mean(&night) < 0.5 * mean(&day),
+        "night {}, day {}",
+        mean(&night),
+        mean(&day)
+    );
+    let pixels: Vec<&[u8]> = night.chunks_exact(3).collect();
+    assert!(
+        pixels.iter().any(|p| p[0] > 200 && p[1] < 120),
+        "no red sidelight"
+    );
+    assert!(
+        pixels.iter().any(|p| p[1] > 200 && p[0] < 120),
+        "no green sidelight"
+    );
+    assert!(
+        !day.chunks_exact(3).any(|p| p[0] > 200 && p[1] < 120),
+        "a red lamp by day"
+    );
+    assert_eq!(labels, 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -38,7 +38,9 @@ pub const SEA_ID: u32 = u32::MAX;
 pub struct Lamp {
     /// Where it is, world frame, m.
     pub position: DVec3,
-    /// Its radiance, linear RGB (above 1 for a lamp brighter than the lit scene).
+    /// Its colour in the image, before the tone curve 1 − e^{−c} (so [8, 0.1, 0.05] is a
+    /// saturated red): a lamp is not exposed with the scene, which at night would wash it
+    /// out to white.
     pub colour: [f32; 3],
     /// Its radius, m; drawn at least a pixel and a half across whatever the range.
     pub radius: f64,

@@ -114,8 +114,13 @@ fn fs_main(v: VertexOut) -> FragmentOut {
     let sun = frame.sun.xyz;
     var c: vec3<f32>;
     if (v.material == LIGHT) {
-        // A lamp: its own light, dimmed only by the fog.
-        c = v.colour;
+        // A lamp: its own light, dimmed only by the fog, and not exposed as the scene is
+        // (a camera exposed for the night would wash a lamp out to white): its colour is
+        // what the image shows, on the tone curve.
+        let through_fog = exp(-frame.extinction * distance);
+        let lamp = mix(frame.fog.rgb * frame.tone.x, v.colour, through_fog);
+        out.colour = vec4<f32>(vec3<f32>(1.0) - exp(-lamp), 1.0);
+        return out;
     } else if (v.material == SEA) {
         var n = normalize(v.normal);
         // Seen from below its local tangent plane (a far back face), the sea shows its

@@ -10,7 +10,7 @@ use aeolus_hull::library::builtin_vessels;
 use aeolus_hull::{HullForceParams, Vessel};
 use aeolus_ocean::{Ocean, OceanParams, WaterSurface};
 use aeolus_render::{
-    Atmosphere, Frame, HULL_PAINTS, Label, Lamp, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, Shot,
+    Atmosphere, Frame, HULL_PAINTS, Label, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, Shot,
     WaterGrid, labels,
 };
 use aeolus_sensors::{CameraPose, CameraSpec};
@@ -19,6 +19,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::SimError;
+use crate::navigation_lights::HullExtent;
 
 /// Fetch of the curriculum's seas, m: the paper's 5 km.
 pub const DATASET_FETCH: f64 = 5_000.0;
@@ -31,11 +32,7 @@ pub const MIN_CAMERA_HEIGHT: f64 = 1.5;
 struct Model {
     vessel: Vessel,
     draft: f64,
-    length: f64,
-    /// Body-frame extents: [x_min, x_max], half beam, deck height.
-    x: [f64; 2],
-    half_beam: f64,
-    top: f64,
+    extent: HullExtent,
 }
 
 /// The images of a curriculum: its vessels, its seas (one per wind speed, synthesised at
@@ -87,20 +84,8 @@ impl DatasetMaker {
             let draft =
                 equilibrium_draft(&vessel.mesh, vessel.spec.mass, &HullForceParams::default())
                     .map_err(hull)?;
-            let v = &vessel.mesh.vertices;
-            let fold = |f: fn(&DVec3) -> f64, max: bool| {
-                v.iter()
-                    .map(f)
-                    .fold(if max { f64::MIN } else { f64::MAX }, |a, b| {
-                        if max { a.max(b) } else { a.min(b) }
-                    })
-            };
-            let x = [fold(|p| p.x, false), fold(|p| p.x, true)];
             let model = Model {
-                length: x[1] - x[0],
-                x,
-                half_beam: fold(|p| p.y.abs(), true),
-                top: fold(|p| p.z, true),
+                extent: HullExtent::of(&vessel.mesh),
                 draft,
                 vessel,
             };
@@ -169,15 +154,15 @@ impl DatasetMaker {
         }];
         let atmosphere = Atmosphere::from_weather(&shot.condition.weather());
         let lamps = if atmosphere.is_night() {
-            navigation_lights(model, origin, rotation)
+            model.extent.navigation_lights(origin, rotation, 1)
         } else {
             Vec::new()
         };
         // The camera: the shot's distance from the vessel's centre, at its azimuth from the
         // bow and its inclination, looking at the vessel.
-        let centre =
-            origin + rotation * DVec3::new(0.5 * (model.x[0] + model.x[1]), 0.0, model.draft);
-        let range = shot.distance_lengths * model.length;
+        let e = &model.extent;
+        let centre = origin + rotation * DVec3::new(0.5 * (e.x[0] + e.x[1]), 0.0, model.draft);
+        let range = shot.distance_lengths * e.length();
         let (incl, azimuth) = (
             shot.inclination_deg.to_radians(),
             shot.heading + shot.azimuth_deg.to_radians(),
@@ -210,36 +195,4 @@ impl DatasetMaker {
         let found = labels(self.rasteriser.spec(), &pose, &scene, &frame);
         Ok((frame, found))
     }
-}
-
-/// A vessel's lamps under way (COLREG Annex I, simplified): a white masthead light above
-/// the deck forward of amidships, red and green sidelights at the bow quarters (port is
-/// +y), a white stern light.
-fn navigation_lights(model: &Model, origin: DVec3, rotation: DQuat) -> Vec<Lamp> {
-    let l = model.length;
-    let mast = (0.12 * l).clamp(0.8, 10.0);
-    let white = [6.0, 6.0, 5.5];
-    let place = |x: f64, y: f64, z: f64| origin + rotation * DVec3::new(x, y, z);
-    let bow = model.x[1] - 0.25 * l;
-    let radius = (0.01 * l).clamp(0.08, 0.5);
-    [
-        (place(model.x[0] + 0.6 * l, 0.0, model.top + mast), white),
-        (
-            place(bow, 0.9 * model.half_beam, model.top + 0.2),
-            [8.0, 0.4, 0.3],
-        ),
-        (
-            place(bow, -0.9 * model.half_beam, model.top + 0.2),
-            [0.3, 8.0, 1.0],
-        ),
-        (place(model.x[0] + 0.02 * l, 0.0, model.top + 0.2), white),
-    ]
-    .into_iter()
-    .map(|(position, colour)| Lamp {
-        position,
-        colour,
-        radius,
-        id: 1,
-    })
-    .collect()
 }

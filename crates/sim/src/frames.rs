@@ -12,6 +12,7 @@ use aeolus_sensors::{CameraPose, CameraSpec};
 use glam::DVec3;
 
 use crate::error::SimError;
+use crate::navigation_lights::HullExtent;
 use crate::world::{World, WorldModel};
 
 /// Where a camera is.
@@ -277,16 +278,32 @@ impl FrameMaker {
             colour: t.colour,
             id: n + 1 + k as u32,
         }));
+        let atmosphere = Atmosphere::from_weather(&world.spec().weather);
+        // At night every vessel shows its navigation lights.
+        let lamps: Vec<_> = if atmosphere.is_night() {
+            (0..world.vessels.len())
+                .flat_map(|i| {
+                    let s = world.body_state(i);
+                    HullExtent::of(&world.vessels[i].vessel.mesh).navigation_lights(
+                        s.position,
+                        s.orientation,
+                        i as u32 + 1,
+                    )
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let scene = Scene {
             meshes: &meshes,
-            lamps: &[],
+            lamps: &lamps,
             sea: Some(Sea {
                 surface: &world.sea,
                 level: 0.0,
                 colour: SEA_COLOUR,
                 grid: WaterGrid::default(),
             }),
-            atmosphere: Atmosphere::from_weather(&world.spec().weather),
+            atmosphere,
             seed,
         };
         let pose = camera.pose(world);

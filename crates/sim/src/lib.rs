@@ -33,6 +33,8 @@ pub mod eval;
 pub mod fleet;
 #[cfg(feature = "render")]
 pub mod frames;
+#[cfg(feature = "render")]
+pub mod navigation_lights;
 pub mod ocean_report;
 pub mod picture;
 pub mod policy;
