@@ -75,6 +75,22 @@ def test_rgb_array_is_the_vessels_camera_and_a_step_does_not_draw():
     assert 0 <= x < x + w <= 160 and 0 <= y < y + h <= 120 and labels[0]["visible_pixels"] > 0
 
 
+def test_a_frame_then_torch_in_one_process():
+    """Mesa's software Vulkan loads its LLVM on the first frame; triton (PyTorch's CUDA
+    build brings it), imported after it, crashed the process (`aeolus._frames`)."""
+    import subprocess
+
+    pytest.importorskip("torch")
+    code = (
+        "import aeolus, gymnasium as gym\n"
+        "env = gym.make('aeolus/Waypoint-v0', render_mode='rgb_array'); env.reset(seed=0); env.render()\n"
+        "import torch, torch._dynamo\n"
+        "print('ok')\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0 and "ok" in run.stdout, (run.returncode, run.stderr[-2000:])
+
+
 def test_aeolus_render_returns_a_scenarios_frames_and_labels():
     import pathlib
 

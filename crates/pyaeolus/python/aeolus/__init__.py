@@ -60,7 +60,9 @@ def render(
     `vessel` (index), `name`, `bbox` [x, y, width, height] in pixels, `truncated`,
     `visible_pixels`, `distance_m`, `contrast`."""
     from ._aeolus import render_scenario
+    from ._frames import before_first_frame
 
+    before_first_frame()
     return render_scenario(None if scenario is None else str(scenario), camera, frames, every, width, height, fov_deg)
 
 

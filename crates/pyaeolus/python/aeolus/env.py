@@ -10,6 +10,7 @@ import numpy as np
 
 from ._aeolus import OUTCOMES, Scene
 from ._guard import EnvGuard
+from ._frames import before_first_frame
 from ._options import RENDER_FPS, RENDER_PIXELS, check_render_mode, with_compact_sea
 from .config import load_config
 from .vector import make_spaces
@@ -93,6 +94,7 @@ class WaypointEnv(gym.Env):
         with self._guard.call("render"):
             if self.render_mode == "top_view":
                 return self.scene.render(RENDER_PIXELS, 0)
+            before_first_frame()
             return self.scene.camera_frame(0)[0]
 
     def camera_frame(
@@ -103,6 +105,7 @@ class WaypointEnv(gym.Env):
         `bbox` [x, y, width, height] in pixels, `truncated`, `visible_pixels`,
         `distance_m`, `contrast`), whatever the render mode."""
         with self._guard.call("camera_frame"):
+            before_first_frame()
             return self.scene.camera_frame(0, width, height, fov_deg, chase)
 
     def close(self) -> None:

@@ -10,6 +10,7 @@ from pettingzoo import ParallelEnv
 
 from ._aeolus import OUTCOMES, Scene
 from ._guard import EnvGuard
+from ._frames import before_first_frame
 from ._options import RENDER_FPS, RENDER_PIXELS, check_render_mode
 from ._seeding import SeedStream
 from .config import configured_seed, load_config
@@ -103,6 +104,7 @@ class AeolusParallelEnv(ParallelEnv):
         """What agent `agent`'s (by name) forward camera, or a chase camera, sees now: rgb
         uint8 (height, width, 3) and a label per vessel in view (`Scene.camera_frame`)."""
         with self._guard.call("camera_frame"):
+            before_first_frame()
             return self.scene.camera_frame(self.possible_agents.index(agent), width, height, fov_deg, chase)
 
     def close(self) -> None:

@@ -14,6 +14,7 @@ from gymnasium.vector.utils import batch_space
 
 from ._aeolus import OUTCOMES, ConfigError, Scene
 from ._guard import EnvGuard
+from ._frames import before_first_frame
 from ._options import RENDER_FPS, RENDER_PIXELS, check_render_mode, with_compact_sea
 from ._seeding import SeedStream
 from .config import configured_seed, load_config
@@ -162,6 +163,7 @@ class VecEnv(VectorEnv):
         """What agent `agent`'s forward camera (or a chase camera) sees now: rgb uint8
         (height, width, 3) and a label per vessel in view (`Scene.camera_frame`)."""
         with self._guard.call("camera_frame"):
+            before_first_frame()
             return self.scene.camera_frame(agent, width, height, fov_deg, chase)
 
     def close_extras(self, **kwargs: Any) -> None:
