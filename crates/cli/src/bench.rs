@@ -260,7 +260,7 @@ fn render(b: RenderBench) -> CliResult {
     let mut labels = 0;
     for k in 0..2 + b.frames {
         if k == 2 {
-            maker = FrameMaker::new(&model, &camera.spec)?;
+            maker.reset_timings();
         }
         for _ in 0..25 {
             pilots.act(&mut world);

@@ -115,11 +115,7 @@ pub fn run(args: DatasetArgs) -> CliResult {
         let picture = aeolus_sim::picture::Picture {
             width: frame.width as usize,
             height: frame.height as usize,
-            rgb: frame
-                .rgba
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect(),
+            rgb: frame.rgb(),
         };
         write_png(&picture, &args.out.join(&name))?;
         let set = &mut sets[shot.split as usize];

@@ -121,12 +121,7 @@ pub fn run(args: RenderArgs) -> CliResult {
         let picture = aeolus_sim::picture::Picture {
             width: shot.frame.width as usize,
             height: shot.frame.height as usize,
-            rgb: shot
-                .frame
-                .rgba
-                .chunks_exact(4)
-                .flat_map(|p| [p[0], p[1], p[2]])
-                .collect(),
+            rgb: shot.frame.rgb(),
         };
         if let Err(e) = write_png(&picture, &args.out.join(&name)) {
             write_error = Some(e);

@@ -593,13 +593,7 @@ fn frame_to_py<'py>(
         labels.append(d)?;
     }
     let (w, h) = (shot.frame.width as usize, shot.frame.height as usize);
-    let rgb: Vec<u8> = shot
-        .frame
-        .rgba
-        .chunks_exact(4)
-        .flat_map(|p| [p[0], p[1], p[2]])
-        .collect();
-    let image = PyArray1::from_vec(py, rgb)
+    let image = PyArray1::from_vec(py, shot.frame.rgb())
         .reshape([h, w, 3])
         .map_err(value_error)?;
     Ok((image, labels))

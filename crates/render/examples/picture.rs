@@ -71,11 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut rasteriser = Rasteriser::new(&spec)?;
     let frame = rasteriser.render(&camera, &scene)?;
     let found = labels(&spec, &camera, &scene, &frame);
-    let mut rgb: Vec<u8> = frame
-        .rgba
-        .chunks_exact(4)
-        .flat_map(|p| [p[0], p[1], p[2]])
-        .collect();
+    let mut rgb = frame.rgb();
     for label in &found {
         let (lo, hi) = (label.bbox.min.as_uvec2(), label.bbox.max.as_uvec2());
         let (x1, y1) = (hi.x.min(spec.width - 1), hi.y.min(spec.height - 1));

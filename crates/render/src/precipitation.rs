@@ -48,10 +48,15 @@ pub fn precipitate(rgba: &mut [u8], width: u32, height: u32, rain: f64, snow: f6
         }
     }
     let drops = (LENS_DROPS_PER_MPX * megapixels * rain.clamp(0.0, 1.0)).round() as usize;
+    // Each drop shows the image as the drops before it left it: a copy of it, one
+    // buffer for all of them.
+    let mut source = Vec::with_capacity(if drops > 0 { rgba.len() } else { 0 });
     for _ in 0..drops {
         let (x, y) = (rng.random::<f64>() * w, rng.random::<f64>() * h);
         let radius = scale * (4.0 + 10.0 * rng.random::<f64>());
-        lens_drop(rgba, width, height, x, y, radius);
+        source.clear();
+        source.extend_from_slice(rgba);
+        lens_drop(rgba, &source, width, height, x, y, radius);
     }
     let flakes = (SNOWFLAKES_PER_MPX * megapixels * snow.clamp(0.0, 1.0)).round() as usize;
     for _ in 0..flakes {
@@ -100,11 +105,10 @@ fn disc(
     }
 }
 
-/// A drop on the lens: a small lens of its own, showing the image around it blurred and
-/// turned over, brighter at its rim.
-fn lens_drop(rgba: &mut [u8], width: u32, height: u32, x: f64, y: f64, r: f64) {
+/// A drop on the lens: a small lens of its own, showing the image around it (`source`, a
+/// copy of `rgba`) blurred and turned over, brighter at its rim.
+fn lens_drop(rgba: &mut [u8], source: &[u8], width: u32, height: u32, x: f64, y: f64, r: f64) {
     let reach = r.ceil() as i64;
-    let source = rgba.to_vec();
     let at = |px: f64, py: f64| -> [f64; 3] {
         let (u, v) = (
             px.clamp(0.0, f64::from(width) - 1.0) as usize,

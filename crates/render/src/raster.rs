@@ -116,6 +116,17 @@ pub struct Frame {
     pub ids: Vec<u32>,
 }
 
+impl Frame {
+    /// The colour image without its alpha: RGB, 3·width·height bytes (what PNG files and
+    /// numpy images take).
+    pub fn rgb(&self) -> Vec<u8> {
+        self.rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    }
+}
+
 /// A vessel in a frame's labels: its box from the projected hull ([`hull_box`]) and how
 /// many of its pixels the frame shows.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -421,6 +432,11 @@ impl Rasteriser {
     /// Where the time of the frames rendered so far went.
     pub fn timings(&self) -> RenderTimings {
         self.timings
+    }
+
+    /// Starts the timings afresh (after warm-up frames, say).
+    pub fn reset_timings(&mut self) {
+        self.timings = RenderTimings::default();
     }
 
     /// The adapter's name (`llvmpipe …` for Mesa's software Vulkan).

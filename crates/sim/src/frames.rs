@@ -149,6 +149,8 @@ pub struct FrameMaker {
     rasteriser: Rasteriser,
     /// Every island, by height band.
     terrain: Vec<TerrainBand>,
+    /// Each vessel's hull extents, in the model's order (where its lights go at night).
+    extents: Vec<HullExtent>,
 }
 
 impl std::fmt::Debug for FrameMaker {
@@ -205,9 +207,15 @@ impl FrameMaker {
             }
         }
         terrain.retain(|t| !t.vertices.is_empty());
+        let extents = model
+            .vessels
+            .iter()
+            .map(|v| HullExtent::of(&v.vessel.mesh))
+            .collect();
         Ok(Self {
             rasteriser,
             terrain,
+            extents,
         })
     }
 
@@ -224,6 +232,11 @@ impl FrameMaker {
     /// Where the time of the frames rendered so far went.
     pub fn timings(&self) -> aeolus_render::RenderTimings {
         self.rasteriser.timings()
+    }
+
+    /// Starts the timings afresh.
+    pub fn reset_timings(&mut self) {
+        self.rasteriser.reset_timings();
     }
 
     /// The frame `camera` sees of `world` now; `seed` places the rain and snow.
@@ -281,14 +294,12 @@ impl FrameMaker {
         let atmosphere = Atmosphere::from_weather(&world.spec().weather);
         // At night every vessel shows its navigation lights.
         let lamps: Vec<_> = if atmosphere.is_night() {
-            (0..world.vessels.len())
-                .flat_map(|i| {
+            self.extents
+                .iter()
+                .enumerate()
+                .flat_map(|(i, extent)| {
                     let s = world.body_state(i);
-                    HullExtent::of(&world.vessels[i].vessel.mesh).navigation_lights(
-                        s.position,
-                        s.orientation,
-                        i as u32 + 1,
-                    )
+                    extent.navigation_lights(s.position, s.orientation, i as u32 + 1)
                 })
                 .collect()
         } else {
