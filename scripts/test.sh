@@ -67,7 +67,7 @@ read -r passed failed < <(awk '/^test result:/ {
 } END { print p + 0, f + 0 }' "$log")
 rm -f "$log"
 
-step "python: a virtual environment with maturin, pytest, Gymnasium, PettingZoo, PyTorch, SB3"
+step "python: a virtual environment with maturin, pytest, Gymnasium, PettingZoo, PyTorch, SB3, Ray RLlib"
 venv=target/pyenv
 python=${PYTHON:-python3}
 if [ ! -x "$venv/bin/python" ]; then
@@ -83,7 +83,7 @@ fi
 "$venv/bin/python" -m pip install -q "maturin>=1.16,<1.17" "pytest>=7" "gymnasium>=1.0,<2" \
     "pettingzoo>=1.24" "numpy>=1.24" "torch>=2.0" "safetensors>=0.4" "tensorboard>=2.10" \
     "tqdm>=4" "stable-baselines3>=2.0" "mypy>=1.10" "mcap>=1.1" "supersuit>=3.9" "vermin>=1.6" \
-    "pycocotools>=2.0"
+    "pycocotools>=2.0" "ray[rllib]>=2.50,<3"
 
 step "python: build the wheel (maturin) and install it"
 rm -rf target/wheels

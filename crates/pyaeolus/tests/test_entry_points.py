@@ -4,6 +4,7 @@ wrappers in both autoreset modes, and the wheel's stable ABI."""
 
 import importlib.metadata
 import json
+import re
 import sys
 
 import gymnasium as gym
@@ -179,8 +180,10 @@ def short_episodes(mode):
 
 
 def test_normalize_observation_needs_next_step_and_gets_it():
-    with pytest.raises(Exception, match="NEXT_STEP|NextStep"):
+    # Gymnasium 1.3 on says why; 1.2 (which Ray RLlib pins) asserts without a message.
+    with pytest.raises(Exception) as refused:
         gym.wrappers.vector.NormalizeObservation(short_episodes(AutoresetMode.SAME_STEP))
+    assert isinstance(refused.value, AssertionError) or re.search("NEXT_STEP|NextStep", str(refused.value))
     env = short_episodes(AutoresetMode.NEXT_STEP)
     assert env.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     wrapped = gym.wrappers.vector.NormalizeObservation(env)

@@ -6,7 +6,11 @@ new seed each time, and with the same seed).
 `python -m aeolus.bench --single`: decisions per second of one `gym.make("aeolus/Waypoint-v0")`
 on one thread, in the compact sea it uses, in the 256² default sea, and in calm water,
 measured in turns (round-robin blocks) so that all three see the same state of the
-machine."""
+machine.
+
+`python -m aeolus.bench --rllib 1 2`: decisions per second that Ray RLlib's env runners
+sample on the scene (with the policy acting), with one and two runners, next to `VecEnv`
+alone."""
 
 from __future__ import annotations
 
@@ -28,7 +32,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--config", help="training-scene TOML [default: the paper's 32 agents]")
     p.add_argument("--resets", type=int, default=5, help="resets to time, of each kind")
     p.add_argument("--single", action="store_true", help="time one Waypoint env instead (one thread)")
+    p.add_argument(
+        "--rllib",
+        type=int,
+        nargs="+",
+        metavar="RUNNERS",
+        help="time RLlib's sampling with these numbers of env runners instead, next to VecEnv alone "
+        "(needs aeolus-usv[ray])",
+    )
+    p.add_argument("--hidden", type=int, nargs="+", default=[128, 128], help="the policy network of --rllib")
     a = p.parse_args(argv)
+    if a.rllib:
+        print(json.dumps(rllib_sampling(a.config, a.rllib, a.steps, a.hidden), indent=2))
+        return 0
     if a.single:
         print(json.dumps(single_env(a.steps), indent=2))
         return 0
@@ -93,6 +109,64 @@ def single_env(steps: int, blocks: int = 5) -> dict[str, float]:
     out = {f"{name}_decisions_per_s": per_block * blocks / t for name, t in elapsed.items()}
     out["threads"] = 1
     return out
+
+
+def rllib_sampling(config, runner_counts: list[int], steps: int, hidden: list[int], blocks: int = 3) -> dict[str, Any]:
+    """Agent decisions per second that RLlib's env runners sample (the policy acting,
+    the connectors normalising, the episodes recorded; no update) with each number of
+    runners in `runner_counts`, each runner stepping one scene of `config` on cores / runners
+    native threads, next to `VecEnv.step` alone (constant actions, every core). Each
+    count samples `steps` env steps per runner, in `blocks` timed rounds after one warm-up
+    round; the machine's cores are Ray's CPUs."""
+    import os
+
+    import ray
+
+    from . import rllib as ar
+    from .train.ppo_config import PPOConfig
+
+    cores = os.cpu_count() or 1
+    env = VecEnv(config)
+    n = env.num_envs
+    actions = np.tile(np.array([[0.7, 0.2]]), (n, 1))
+    env.reset(seed=0)
+    t = time.perf_counter()
+    for _ in range(steps):
+        env.step(actions)
+    report: dict[str, Any] = {
+        "agents": n,
+        "cores": cores,
+        "vecenv_decisions_per_s": steps * n / (time.perf_counter() - t),
+    }
+    env.close()
+    ray.init(num_cpus=max(cores, max(runner_counts)), include_dashboard=False, log_to_driver=False)
+    try:
+        for runners in runner_counts:
+            threads = max(1, cores // runners)
+            ppo = PPOConfig(hidden=list(hidden), buffer_size=steps * n, batch_size=n)
+            env_config = ar.scene_env_config(config, threads=threads)
+            algo = ar.rllib_config(ppo, env_config, num_env_runners=runners).build_algo()
+            group = algo.env_runner_group
+            assert group is not None
+
+            def sample(k: int) -> int:
+                episodes = group.foreach_env_runner(lambda r: r.sample(num_timesteps=k), local_env_runner=False)
+                return sum(e.agent_steps() for batch in episodes for e in batch)
+
+            # `num_timesteps` counts env steps, each a decision of every agent.
+            sample(10)
+            decisions, elapsed = 0, 0.0
+            for _ in range(blocks):
+                t = time.perf_counter()
+                decisions += sample(max(1, steps // blocks))
+                elapsed += time.perf_counter() - t
+            report[f"rllib_{runners}_runners_decisions_per_s"] = decisions / elapsed
+            report[f"rllib_{runners}_runners_threads_each"] = threads
+            algo.stop()
+    finally:
+        ray.shutdown()
+    report["agent_steps_per_decision"] = VecEnv(config).scene.decision_period
+    return report
 
 
 def reset_times(config, resets: int) -> dict[str, float]:

@@ -86,7 +86,9 @@ class WaypointEnv(gym.Env):
         info["nearest_target_m"] = float(out["nearest_target_m"][0])
         return obs.copy(), float(out["rewards"][0]), terminated, truncated, info
 
-    def render(self) -> np.ndarray | None:
+    # Gymnasium types frames as an unbound TypeVar (`RenderFrame`), which no concrete
+    # return type overrides in mypy's eyes; the frame is an RGB array.
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
         """The vessel's camera frame (`render_mode="rgb_array"`), the top view of its area
         (`"top_view"`), or None without a render mode. A step never draws: only this does."""
         if self.render_mode is None:

@@ -147,7 +147,9 @@ class VecEnv(VectorEnv):
             info["_final_obs"] = done
         return out["observations"], out["rewards"], out["terminated"], out["truncated"], info
 
-    def render(self) -> tuple[np.ndarray, ...] | None:
+    # Gymnasium types frames as an unbound TypeVar (`RenderFrame`), which no concrete
+    # return type overrides in mypy's eyes; the frame is an RGB array.
+    def render(self) -> tuple[np.ndarray, ...] | None:  # type: ignore[override]
         """The top view of the whole scene as it stands, as a one-frame tuple (Gymnasium's
         vector `render` returns frames; every agent is in this one), with
         `render_mode="rgb_array"`; None otherwise."""

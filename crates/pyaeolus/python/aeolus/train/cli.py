@@ -14,7 +14,7 @@ from .._aeolus import ConfigError
 
 from .ppo_config import PPOConfig
 
-__all__ = ["main", "parser"]
+__all__ = ["main", "parser", "ppo_config", "recipe", "suppress"]
 
 
 # Options to the `PPOConfig` fields they set (the others are named alike).
@@ -23,15 +23,24 @@ _FIELDS = {"lr": "learning_rate", "lam": "gae_lambda", "entropy": "entropy_coef"
 _NOT_PPO = {"config", "out", "resume"}
 
 
-def parser(suppress_defaults: bool = False) -> argparse.ArgumentParser:
+_DESCRIPTION = (
+    "PPO on the Aeolus training scene. Defaults are the paper's (Table 1); "
+    "on a CPU a smaller network (--hidden 128 128) is sensible. Needs the extra "
+    "`aeolus-usv[train]` (PyTorch, TensorBoard, safetensors, tqdm)."
+)
+
+
+def parser(
+    suppress_defaults: bool = False, prog: str = "python -m aeolus.train", description: str = _DESCRIPTION
+) -> argparse.ArgumentParser:
     """The options, with the paper's defaults (Table 1). With `suppress_defaults`, options
-    not given are left out of the result (to tell them from a config file's)."""
+    not given are left out of the result (to tell them from a config file's). `prog` and
+    `description` for another command line that takes the same options
+    (`python -m aeolus.rllib_train` adds its own to them)."""
     d = PPOConfig()
     p = argparse.ArgumentParser(
-        prog="python -m aeolus.train",
-        description="PPO on the Aeolus training scene. Defaults are the paper's (Table 1); "
-        "on a CPU a smaller network (--hidden 128 128) is sensible. Needs the extra "
-        "`aeolus-usv[train]` (PyTorch, TensorBoard, safetensors, tqdm).",
+        prog=prog,
+        description=description,
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
@@ -73,10 +82,15 @@ def parser(suppress_defaults: bool = False) -> argparse.ArgumentParser:
         help="torch threads while collecting decisions (0: as --threads); one leaves the cores to the simulator",
     )
     if suppress_defaults:
-        for action in p._actions:
-            if action.dest != "help":
-                action.default = argparse.SUPPRESS
+        suppress(p)
     return p
+
+
+def suppress(p: argparse.ArgumentParser) -> None:
+    """Leaves the options not given out of `p`'s results."""
+    for action in p._actions:
+        if action.dest != "help":
+            action.default = argparse.SUPPRESS
 
 
 def recipe(path: str | None) -> dict[str, Any]:
@@ -95,21 +109,11 @@ def recipe(path: str | None) -> dict[str, Any]:
     return ppo
 
 
-def main(argv: list[str] | None = None) -> int:
-    a = parser().parse_args(argv)
-    given = vars(parser(suppress_defaults=True).parse_args(argv))
+def ppo_config(a: argparse.Namespace, given: dict[str, Any], not_ppo: set[str] = _NOT_PPO) -> PPOConfig:
+    """The hyperparameters of a run: the defaults, then the config file's [ppo] table, then
+    the options given (`given`: the parse with `suppress_defaults`; `not_ppo` the options
+    that are no hyperparameters)."""
     ppo = recipe(a.config)
-    try:
-        from .trainer import train
-    except ModuleNotFoundError as e:
-        print(
-            f"python -m aeolus.train needs {e.name}, which is not installed: "
-            "pip install \"aeolus-usv[train]\" (PyTorch, TensorBoard, safetensors, tqdm)",
-            file=sys.stderr,
-        )
-        return 2
-    from ..vector import VecEnv
-
     options = dict(
         total_steps=a.total_steps,
         learning_rate=a.lr,
@@ -132,12 +136,29 @@ def main(argv: list[str] | None = None) -> int:
         collect_threads=a.collect_threads or None,
     )
     # Defaults, then the file's [ppo] table, then the options given.
-    explicit = {_FIELDS.get(k, k): v for k, v in given.items() if k not in _NOT_PPO}
+    explicit = {_FIELDS.get(k, k): v for k, v in given.items() if k not in not_ppo}
     if "no_normalize" in explicit:
         explicit["normalize_observations"] = not explicit.pop("no_normalize")
     fields = {**options, **ppo}
     fields.update({k: options[k] for k in explicit})
-    config = PPOConfig(**fields)
+    return PPOConfig(**fields)
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = parser().parse_args(argv)
+    given = vars(parser(suppress_defaults=True).parse_args(argv))
+    try:
+        from .trainer import train
+    except ModuleNotFoundError as e:
+        print(
+            f"python -m aeolus.train needs {e.name}, which is not installed: "
+            "pip install \"aeolus-usv[train]\" (PyTorch, TensorBoard, safetensors, tqdm)",
+            file=sys.stderr,
+        )
+        return 2
+    from ..vector import VecEnv
+
+    config = ppo_config(a, given)
     env = VecEnv(a.config)
     result = train(env, config, out=a.out, resume=a.resume)
     last = result["history"][-1] if result["history"] else {}
