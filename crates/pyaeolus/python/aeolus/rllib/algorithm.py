@@ -115,7 +115,9 @@ def rllib_config(
         )
         .rl_module(
             rl_module_spec=MultiRLModuleSpec(
-                rl_module_specs={MODULE: RLModuleSpec(module_class=AeolusPPOModule, model_config={"hidden": list(ppo.hidden)})}
+                rl_module_specs={
+                    MODULE: RLModuleSpec(module_class=AeolusPPOModule, model_config={"hidden": list(ppo.hidden)})
+                }
             )
         )
         .training(
@@ -167,7 +169,9 @@ def observation_stats(algo) -> RunningMeanStd:
     """The normalisation statistics merged over every env runner (what each holds after
     the last broadcast), as `aeolus.train`'s `RunningMeanStd`."""
     group = algo.env_runner_group
-    states = group.foreach_env_runner(lambda r: r._env_to_module[SharedObservationNorm][0].get_state(), local_env_runner=True)
+    states = group.foreach_env_runner(
+        lambda r: r._env_to_module[SharedObservationNorm][0].get_state(), local_env_runner=True
+    )
     states = [s for s in states if s]
     if not states:
         raise RuntimeError("no observation has been normalised yet: train for an iteration first")

@@ -8,6 +8,7 @@ same path on every machine, which the built-in ones do).
 
 from __future__ import annotations
 
+import json
 from typing import Any, Mapping
 
 import numpy as np
@@ -41,8 +42,9 @@ def scene_env_config(
     """The `env_config` of `aeolus/Scene` for a configuration (a TOML file, a mapping of
     `TrainingSpec` keys or None) and overrides, read here once: what travels to the env
     runners is its JSON text and base folder, not the file's path. `threads`: the native
-    threads each runner's process steps its scenes with (`aeolus.set_threads`; None:
-    one per core, which a machine of several runners would oversubscribe)."""
+    threads each remote env runner's process steps its scenes with (`aeolus.set_threads`;
+    None: one per core, which a machine of several runners would oversubscribe); the
+    driver's process keeps its own."""
     text, base = load_config(config, **overrides)
     out: dict[str, Any] = {"config": text, "base": base, "traffic": int(traffic), "traffic_thrust": float(traffic_thrust)}
     if threads is not None:
@@ -79,16 +81,15 @@ class AeolusMultiAgentEnv(MultiAgentEnv):
             error = ConfigError(f"unknown env_config key `{unknown[0]}` of {SCENE_ENV}: allowed {sorted(_SCENE_KEYS)}")
             error.key = unknown[0]
             raise error
-        if cfg.get("threads") is not None:
-            set_threads(int(cfg["threads"]))
+        _runner_threads(env_config, cfg.get("threads"))
         text, base = cfg.get("config"), cfg.get("base")
         if not (isinstance(text, str) and text.lstrip().startswith("{")):
             text, base = load_config(text, **dict(cfg.get("overrides") or {}))
         elif cfg.get("overrides"):
-            text, base = load_config(_json(text), **dict(cfg["overrides"]))
+            text, base = load_config(json.loads(text), **dict(cfg["overrides"]))
         self.inner: AeolusParallelEnv = _restore_parallel_env(text, base or ".", SeedStream(configured_seed(text)))
         scene = self.inner.scene
-        per_area = _json(scene.config_json())["agents_per_area"]
+        per_area = json.loads(scene.config_json())["agents_per_area"]
         k = int(cfg.get("traffic", 0))
         self.traffic = traffic_mask(per_area, scene.num_agents, k) if k else np.zeros(scene.num_agents, dtype=bool)
         self._helm = PPOConfig(traffic_thrust=float(cfg.get("traffic_thrust", 0.1)))
@@ -166,11 +167,10 @@ class EncounterMultiAgentEnv(MultiAgentEnv):
             error = ConfigError(f"unknown env_config key `{unknown[0]}` of {ENCOUNTER_ENV}: allowed {sorted(allowed)}")
             error.key = unknown[0]
             raise error
-        if cfg.get("threads") is not None:
-            set_threads(int(cfg["threads"]))
+        _runner_threads(env_config, cfg.get("threads"))
         config = cfg.get("config")
         if isinstance(config, str):
-            config = _json(config) if config.lstrip().startswith("{") else _json(load_config(config)[0])
+            config = json.loads(config) if config.lstrip().startswith("{") else json.loads(load_config(config)[0])
         self.inner = EncounterEnv(cfg.get("suite", "imazu"), dict(config or {}))
         self.possible_agents = [self.AGENT]
         self.agents = list(self.possible_agents)
@@ -193,10 +193,12 @@ class EncounterMultiAgentEnv(MultiAgentEnv):
         self.inner.close()
 
 
-def _json(text: str) -> dict[str, Any]:
-    import json
-
-    return json.loads(text)
+def _runner_threads(env_config: Any, threads: Any) -> None:
+    """Sets the native threads of this process to `threads` if it is a remote env
+    runner's (RLlib's `EnvContext.worker_index` > 0), a process of its own; the driver's
+    (index 0, or no `EnvContext`: an env built by hand) keeps its own."""
+    if threads is not None and int(getattr(env_config, "worker_index", 0) or 0) > 0:
+        set_threads(int(threads))
 
 
 register_env(SCENE_ENV, AeolusMultiAgentEnv)

@@ -15,23 +15,23 @@ from typing import Any, Collection
 import numpy as np
 from ray.rllib.connectors.connector_v2 import ConnectorV2
 
-from ..train.model import OBS_CLIP, RunningMeanStd
+from ..train.model import RunningMeanStd
 
 __all__ = ["SharedObservationNorm", "combine"]
 
 
 def combine(stats: list[tuple[np.ndarray, np.ndarray, float]]) -> tuple[np.ndarray, np.ndarray, float]:
     """Mean, variance and count of the union of samples given as (mean, var, count) each
-    (Chan et al.'s parallel update; zero counts are left out)."""
+    (`RunningMeanStd.merge`; zero counts are left out)."""
     stats = [s for s in stats if s[2] > 0]
-    mean, var, count = np.array(stats[0][0], dtype=np.float64), np.array(stats[0][1], dtype=np.float64), stats[0][2]
-    for m, v, n in stats[1:]:
-        delta = m - mean
-        total = count + n
-        mean = mean + delta * n / total
-        var = (var * count + v * n + delta**2 * count * n / total) / total
-        count = total
-    return mean, var, count
+    union = RunningMeanStd(len(stats[0][0]))
+    first_mean, first_var, first_count = stats[0]
+    union.mean = np.array(first_mean, dtype=np.float64)
+    union.var = np.array(first_var, dtype=np.float64)
+    union.count = float(first_count)
+    for mean, var, n in stats[1:]:
+        union.merge(np.asarray(mean), np.asarray(var), float(n))
+    return union.mean, union.var, union.count
 
 
 class SharedObservationNorm(ConnectorV2):
@@ -73,8 +73,8 @@ class SharedObservationNorm(ConnectorV2):
             self._global = (fresh.mean, fresh.var, fresh.count)
             self.stats = fresh
         if self.update_stats:
-            self.stats.update(raw)
             step = (raw.mean(axis=0), raw.var(axis=0), float(raw.shape[0]))
+            self.stats.merge(*step)
             self._delta = step if self._delta is None else combine([self._delta, step])
         return self.stats.normalise(raw)
 

@@ -170,7 +170,8 @@ def train(
                 log(record)
             if bar is not None:
                 bar.update(record["decisions"])
-                bar.set_postfix(ret=f"{record.get('mean_return', float('nan')):.2f}", succ=f"{record.get('success_rate', 0.0):.2f}")
+                ret, succ = record.get("mean_return", float("nan")), record.get("success_rate", 0.0)
+                bar.set_postfix(ret=f"{ret:.2f}", succ=f"{succ:.2f}")
             due = time.perf_counter() - last_save >= 60.0 * ppo.checkpoint_minutes
             if out and (due or len(history) % ppo.checkpoint_every == 0 or steps_done >= ppo.total_steps):
                 save()

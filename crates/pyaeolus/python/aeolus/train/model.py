@@ -22,7 +22,11 @@ class RunningMeanStd:
         self.count = 1e-4
 
     def update(self, batch: np.ndarray) -> None:
-        mean, var, n = batch.mean(axis=0), batch.var(axis=0), batch.shape[0]
+        self.merge(batch.mean(axis=0), batch.var(axis=0), batch.shape[0])
+
+    def merge(self, mean: np.ndarray, var: np.ndarray, n: float) -> None:
+        """Adds the statistics of `n` samples of mean `mean` and (population) variance
+        `var`: afterwards these are the statistics of the union."""
         delta = mean - self.mean
         total = self.count + n
         self.mean = self.mean + delta * n / total
