@@ -145,7 +145,7 @@ def test_ppo_on_two_env_runners_exports_what_the_native_controller_runs(cluster,
     ppo = PPOConfig(hidden=[32, 32], buffer_size=400, batch_size=100, epochs=2, total_steps=1200, seed=3)
     env_config = tiny_env_config(threads=1)
     out = tmp_path / "run"
-    result = train(ppo, env_config, out=str(out), num_env_runners=2, restart_failed_runners=False)
+    result = train(ppo, env_config, out=str(out), cluster=ar.Cluster(num_env_runners=2, restart_failed_runners=False))
     history = result["history"]
     assert len(history) >= 3 and history[-1]["steps"] >= 1200
     # The named reward terms are among the metrics, and so in TensorBoard.

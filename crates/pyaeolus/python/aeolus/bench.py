@@ -145,7 +145,7 @@ def rllib_sampling(config, runner_counts: list[int], steps: int, hidden: list[in
             threads = max(1, cores // runners)
             ppo = PPOConfig(hidden=list(hidden), buffer_size=steps * n, batch_size=n)
             env_config = ar.scene_env_config(config, threads=threads)
-            algo = ar.rllib_config(ppo, env_config, num_env_runners=runners).build_algo()
+            algo = ar.rllib_config(ppo, env_config, ar.Cluster(num_env_runners=runners)).build_algo()
             group = algo.env_runner_group
             assert group is not None
 

@@ -15,7 +15,7 @@ import sys
 from typing import Any
 
 from .train.cli import parser as train_parser
-from .train.cli import ppo_config, suppress
+from .train.cli import missing, ppo_config, suppress
 
 __all__ = ["main", "parser"]
 
@@ -74,13 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         import ray
     except ModuleNotFoundError as e:
-        print(
-            f"python -m aeolus.rllib_train needs {e.name}, which is not installed: "
-            'pip install "aeolus-usv[ray]" (Ray RLlib, PyTorch, TensorBoard)',
-            file=sys.stderr,
-        )
-        return 2
-    from .rllib import scene_env_config
+        return missing("python -m aeolus.rllib_train", e, "ray", "Ray RLlib, PyTorch, TensorBoard")
+    from .rllib import Cluster, scene_env_config
     from .rllib.trainer import train
 
     for unused in ("collect_threads", "time_horizon"):
@@ -99,18 +94,15 @@ def main(argv: list[str] | None = None) -> int:
     )
     init: dict[str, Any] = {"address": a.address} if a.address else {}
     ray.init(**init, include_dashboard=False)
-    result = train(
-        config,
-        env_config,
-        out=a.out,
-        resume=a.resume,
+    cluster = Cluster(
         num_env_runners=a.num_env_runners,
         envs_per_runner=a.envs_per_runner,
-        eval_suite=a.eval_suite,
-        eval_every=a.eval_every,
         num_learners=a.num_learners,
         gpus_per_learner=a.gpus_per_learner,
+        eval_suite=a.eval_suite,
+        eval_every=a.eval_every,
     )
+    result = train(config, env_config, out=a.out, resume=a.resume, cluster=cluster)
     last = result["history"][-1] if result["history"] else {}
     summary = {k: v for k, v in last.items() if isinstance(v, (int, float))}
     summary["interrupted"] = result["interrupted"]

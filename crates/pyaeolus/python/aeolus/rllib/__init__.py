@@ -13,7 +13,7 @@ configuration it builds).
 
 from __future__ import annotations
 
-from .algorithm import MODULE, export, observation_stats, policy_module, rllib_config
+from .algorithm import MODULE, Cluster, export, observation_stats, policy_module, rllib_config
 from .callbacks import REWARD_TERMS, AeolusCallbacks
 from .env import ENCOUNTER_ENV, SCENE_ENV, AeolusMultiAgentEnv, EncounterMultiAgentEnv, scene_env_config
 from .learner import AeolusPPOLearner
@@ -26,6 +26,7 @@ __all__ = [
     "REWARD_TERMS",
     "SCENE_ENV",
     "AeolusCallbacks",
+    "Cluster",
     "AeolusMultiAgentEnv",
     "AeolusPPOLearner",
     "AeolusPPOModule",

@@ -25,10 +25,33 @@ from .learner import AeolusPPOLearner
 from .module import AeolusPPOModule
 from .normalise import SharedObservationNorm
 
-__all__ = ["MODULE", "rllib_config", "export", "observation_stats", "policy_module"]
+__all__ = ["MODULE", "Cluster", "rllib_config", "export", "observation_stats", "policy_module"]
 
 #: The one module every vessel's agent maps to.
 MODULE = "shared"
+
+
+@dataclasses.dataclass
+class Cluster:
+    """Where and how RLlib spreads the training (what `aeolus.train` has no word for)."""
+
+    num_env_runners: int = 1
+    """Ray actors stepping scenes (0: the driver steps them)."""
+    envs_per_runner: int = 1
+    """Scenes each env runner steps."""
+    num_learners: int = 0
+    """0: the driver updates the network; k > 0: k Ray actors, data-parallel, each taking
+    1/k of the buffer."""
+    gpus_per_learner: float = 0.0
+    """GPUs of each learner actor."""
+    restart_failed_runners: bool = True
+    """RLlib's fault tolerance: a runner whose machine or process died is replaced and
+    sampling goes on. Off, a runner's error ends the run (the tests' choice: an error in
+    a scene is a bug to see)."""
+    eval_suite: str | None = None
+    """A COLREG suite to evaluate on (`imazu`, `paper` or a suite file), every
+    `eval_every` iterations (0: never), each case once, deterministically."""
+    eval_every: int = 0
 
 
 class _Config(RLlibPPOConfig):
@@ -58,26 +81,10 @@ def _to_shared(agent_id, episode=None, **kwargs) -> str:
     return MODULE
 
 
-def rllib_config(
-    ppo: PPOConfig,
-    env_config: dict[str, Any],
-    num_env_runners: int = 1,
-    envs_per_runner: int = 1,
-    eval_suite: str | None = None,
-    eval_every: int = 0,
-    restart_failed_runners: bool = True,
-    num_learners: int = 0,
-    gpus_per_learner: float = 0.0,
-) -> RLlibPPOConfig:
+def rllib_config(ppo: PPOConfig, env_config: dict[str, Any], cluster: Cluster | None = None) -> RLlibPPOConfig:
     """RLlib's `PPOConfig` for `ppo` on `aeolus/Scene` with `env_config`
-    (`scene_env_config(...)`), sampled by `num_env_runners` env runners (0: on the
-    driver) of `envs_per_runner` scenes each. With `eval_suite` and `eval_every` > 0,
-    every `eval_every` iterations run the suite's cases once each on `aeolus/Encounter`,
-    deterministically. `restart_failed_runners`: RLlib's fault tolerance (a runner whose
-    machine or process died is replaced and sampling goes on); off, a runner's error
-    ends the run (the tests' choice: an error in a scene is a bug to see).
-    `num_learners`: 0 updates on the driver; k > 0 on k Ray actors (data-parallel, each
-    with `gpus_per_learner` GPUs), each taking 1/k of the buffer.
+    (`scene_env_config(...)`), spread as `cluster` says (default: one env runner, the
+    update on the driver), evaluating on `aeolus/Encounter` if it names a suite.
 
     What maps onto RLlib's names: buffer_size (decisions) → train_batch_size_per_learner
     (env steps: buffer_size // n for n learners a scene), batch_size → minibatch_size,
@@ -89,6 +96,7 @@ def rllib_config(
     episodes wait for the others (an RLlib episode is the PettingZoo env's); and cuts
     trajectories where each runner's sample ends rather than every `time_horizon` steps.
     """
+    cluster = cluster or Cluster()
     learners = len(AeolusMultiAgentEnv(env_config).possible_agents)
     if ppo.value_clip is not None:
         # RLlib clamps the squared value error, `aeolus.train` clips the value's update:
@@ -103,8 +111,8 @@ def rllib_config(
         .environment(SCENE_ENV, env_config=env_config)
         .framework("torch")
         .env_runners(
-            num_env_runners=num_env_runners,
-            num_envs_per_env_runner=envs_per_runner,
+            num_env_runners=cluster.num_env_runners,
+            num_envs_per_env_runner=cluster.envs_per_runner,
             env_to_module_connector=_norm_connector if ppo.normalize_observations else None,
             num_cpus_per_env_runner=1,
         )
@@ -133,27 +141,29 @@ def rllib_config(
             grad_clip=ppo.max_grad_norm,
             grad_clip_by="global_norm",
             # In env steps, each a decision of every learner still in its episode.
-            train_batch_size_per_learner=max(1, ppo.buffer_size // learners // max(1, num_learners)),
+            train_batch_size_per_learner=max(1, ppo.buffer_size // learners // max(1, cluster.num_learners)),
             minibatch_size=ppo.batch_size,
             num_epochs=ppo.epochs,
         )
-        .learners(num_learners=num_learners, num_gpus_per_learner=gpus_per_learner, learner_class=AeolusPPOLearner)
+        .learners(num_learners=cluster.num_learners,
+            num_gpus_per_learner=cluster.gpus_per_learner,
+            learner_class=AeolusPPOLearner)
         .callbacks(AeolusCallbacks)
         .debugging(seed=ppo.seed)
-        .fault_tolerance(restart_failed_env_runners=restart_failed_runners)
+        .fault_tolerance(restart_failed_env_runners=cluster.restart_failed_runners)
     )
-    if eval_suite and eval_every > 0:
+    if cluster.eval_suite and cluster.eval_every > 0:
         from ..encounter import EncounterEnv
 
-        cases = len(EncounterEnv(eval_suite, json.loads(env_config["config"])).cases)
+        cases = len(EncounterEnv(cluster.eval_suite, json.loads(env_config["config"])).cases)
         config = config.evaluation(
-            evaluation_interval=eval_every,
+            evaluation_interval=cluster.eval_every,
             evaluation_duration=cases,
             evaluation_duration_unit="episodes",
             evaluation_num_env_runners=0,
             evaluation_config=RLlibPPOConfig.overrides(
                 env=ENCOUNTER_ENV,
-                env_config={"suite": eval_suite, "config": env_config["config"]},
+                env_config={"suite": cluster.eval_suite, "config": env_config["config"]},
                 explore=False,
             ),
         )

@@ -76,11 +76,7 @@ class AeolusMultiAgentEnv(MultiAgentEnv):
     def __init__(self, env_config: Mapping[str, Any] | None = None) -> None:
         super().__init__()
         cfg = dict(env_config or {})
-        unknown = sorted(set(cfg) - _SCENE_KEYS)
-        if unknown:
-            error = ConfigError(f"unknown env_config key `{unknown[0]}` of {SCENE_ENV}: allowed {sorted(_SCENE_KEYS)}")
-            error.key = unknown[0]
-            raise error
+        _check_keys(cfg, _SCENE_KEYS, SCENE_ENV)
         _runner_threads(env_config, cfg.get("threads"))
         text, base = cfg.get("config"), cfg.get("base")
         if not (isinstance(text, str) and text.lstrip().startswith("{")):
@@ -161,12 +157,7 @@ class EncounterMultiAgentEnv(MultiAgentEnv):
     def __init__(self, env_config: Mapping[str, Any] | None = None) -> None:
         super().__init__()
         cfg = dict(env_config or {})
-        allowed = {"suite", *_SCENE_KEYS}
-        unknown = sorted(set(cfg) - allowed)
-        if unknown:
-            error = ConfigError(f"unknown env_config key `{unknown[0]}` of {ENCOUNTER_ENV}: allowed {sorted(allowed)}")
-            error.key = unknown[0]
-            raise error
+        _check_keys(cfg, {"suite", *_SCENE_KEYS}, ENCOUNTER_ENV)
         _runner_threads(env_config, cfg.get("threads"))
         config = cfg.get("config")
         if isinstance(config, str):
@@ -191,6 +182,15 @@ class EncounterMultiAgentEnv(MultiAgentEnv):
 
     def close(self) -> None:
         self.inner.close()
+
+
+def _check_keys(cfg: Mapping[str, Any], allowed: set[str], env: str) -> None:
+    """A `ConfigError` naming the first key of `cfg` that `env` does not take."""
+    unknown = sorted(set(cfg) - allowed)
+    if unknown:
+        error = ConfigError(f"unknown env_config key `{unknown[0]}` of {env}: allowed {sorted(allowed)}")
+        error.key = unknown[0]
+        raise error
 
 
 def _runner_threads(env_config: Any, threads: Any) -> None:

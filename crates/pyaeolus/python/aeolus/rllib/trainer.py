@@ -13,7 +13,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..train.ppo_config import PPOConfig
-from .algorithm import export, rllib_config
+from .algorithm import Cluster, export, rllib_config
 from .env import AeolusMultiAgentEnv
 
 __all__ = ["train", "iteration_record"]
@@ -91,20 +91,14 @@ def train(
     env_config: dict[str, Any],
     out: str | None = None,
     resume: bool = False,
-    num_env_runners: int = 1,
-    envs_per_runner: int = 1,
-    eval_suite: str | None = None,
-    eval_every: int = 0,
-    restart_failed_runners: bool = True,
-    num_learners: int = 0,
-    gpus_per_learner: float = 0.0,
+    cluster: Cluster | None = None,
     log: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
-    """Trains `ppo.total_steps` agent decisions on `aeolus/Scene` with RLlib (Ray must
-    be initialised, or is started locally); under `out`: TensorBoard logs (`tb/`), the
-    RLlib checkpoint (`rllib/`, with `progress.json`) and `policy.safetensors`
-    (`restart_failed_runners`, `num_learners`, `gpus_per_learner` as `rllib_config`). Returns
-    the history of per-iteration records and the algorithm."""
+    """Trains `ppo.total_steps` agent decisions on `aeolus/Scene` with RLlib, spread as
+    `cluster` says (Ray must be initialised, or is started locally); under `out`:
+    TensorBoard logs (`tb/`), the RLlib checkpoint (`rllib/`, with `progress.json`) and
+    `policy.safetensors`. Returns the history of per-iteration records and the
+    algorithm."""
     if ppo.init is not None:
         from .._aeolus import ConfigError
 
@@ -120,17 +114,7 @@ def train(
     scene = probe.scene.config_json()
     max_decisions = probe.scene.max_steps / probe.scene.decision_period
     probe.close()
-    algo = rllib_config(
-        ppo,
-        env_config,
-        num_env_runners,
-        envs_per_runner,
-        eval_suite,
-        eval_every,
-        restart_failed_runners,
-        num_learners,
-        gpus_per_learner,
-    ).build_algo()
+    algo = rllib_config(ppo, env_config, cluster).build_algo()
     steps_done, writer = 0, None
     checkpoint = os.path.abspath(os.path.join(out, "rllib")) if out else None
     if out:

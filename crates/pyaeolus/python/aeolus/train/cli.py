@@ -14,7 +14,7 @@ from .._aeolus import ConfigError
 
 from .ppo_config import PPOConfig
 
-__all__ = ["main", "parser", "ppo_config", "recipe", "suppress"]
+__all__ = ["main", "missing", "parser", "ppo_config", "recipe", "suppress"]
 
 
 # Options to the `PPOConfig` fields they set (the others are named alike).
@@ -144,18 +144,23 @@ def ppo_config(a: argparse.Namespace, given: dict[str, Any], not_ppo: set[str] =
     return PPOConfig(**fields)
 
 
+def missing(command: str, error: ModuleNotFoundError, extra: str, what: str) -> int:
+    """Says which extra brings the module `command` could not import; exit status 2."""
+    print(
+        f"{command} needs {error.name}, which is not installed: "
+        f'pip install "aeolus-usv[{extra}]" ({what})',
+        file=sys.stderr,
+    )
+    return 2
+
+
 def main(argv: list[str] | None = None) -> int:
     a = parser().parse_args(argv)
     given = vars(parser(suppress_defaults=True).parse_args(argv))
     try:
         from .trainer import train
     except ModuleNotFoundError as e:
-        print(
-            f"python -m aeolus.train needs {e.name}, which is not installed: "
-            "pip install \"aeolus-usv[train]\" (PyTorch, TensorBoard, safetensors, tqdm)",
-            file=sys.stderr,
-        )
-        return 2
+        return missing("python -m aeolus.train", e, "train", "PyTorch, TensorBoard, safetensors, tqdm")
     from ..vector import VecEnv
 
     config = ppo_config(a, given)
