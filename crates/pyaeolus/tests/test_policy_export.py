@@ -83,7 +83,7 @@ def test_the_shipped_policy_loads_by_name_and_fine_tunes():
     """`builtin:colav` is embedded in the extension: it loads without a file, acts on the
     training scene's observations, records how it was trained, and starts a fine-tuning."""
     from aeolus.train.ppo_config import PPOConfig
-    from aeolus.train.trainer import _initial
+    from aeolus.train.trainer import initial_network
 
     assert "colav" in aeolus.builtin_policies()
     policy = aeolus.load_policy("builtin:colav")
@@ -93,7 +93,7 @@ def test_the_shipped_policy_loads_by_name_and_fine_tunes():
     actions = policy(obs)
     assert actions.shape == (2, 2) and np.all(np.abs(actions) <= 1.0)
     assert policy.scene["encounters"] > 0 and policy.scene["rewards"]["colreg"]["weight"] > 0
-    model, rms = _initial(PPOConfig(init="builtin:colav"), obs.shape[1])
+    model, rms = initial_network(PPOConfig(init="builtin:colav"), obs.shape[1])
     with torch.no_grad():
         again = model.act(torch.from_numpy(rms.normalise(obs))).double().numpy()
     assert np.abs(again - actions).max() <= 1e-5

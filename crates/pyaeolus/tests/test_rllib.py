@@ -15,7 +15,7 @@ torch = pytest.importorskip("torch")
 import aeolus  # noqa: E402
 import aeolus.rllib as ar  # noqa: E402
 from aeolus._options import with_compact_sea  # noqa: E402
-from aeolus.train.model import RunningMeanStd  # noqa: E402
+from aeolus.train.model import ActorCritic, RunningMeanStd  # noqa: E402
 from aeolus.train.ppo_config import PPOConfig  # noqa: E402
 
 # One area of two vessels on the compact sea: builds and steps in milliseconds.
@@ -75,6 +75,36 @@ def test_traffic_vessels_are_no_agents():
     assert set(obs) == {"agent_0", "agent_1"}
     obs, *_ = env.step({a: np.zeros(2) for a in env.agents})
     assert "agent_2" not in obs
+
+
+def test_fine_tuning_starts_from_the_shipped_policy(cluster):
+    # `init` as in `aeolus.train`: before any update, RLlib's module and normalisation
+    # act as the shipped policy does natively, on a scene of its observation layout.
+    from aeolus.train.trainer import initial_network
+
+    shipped = aeolus.load_policy("builtin:colav")
+    layout = {k: v for k, v in shipped.scene.items() if k not in ("encounters", "seed")}
+    text, base = aeolus.load_config({**layout, **TINY})
+    env_config = {"config": with_compact_sea(text), "base": base}
+    model, rms = initial_network(PPOConfig(init="builtin:colav"), shipped.observation_length)
+    ppo = PPOConfig(hidden=model.hidden, buffer_size=100, batch_size=50)
+    algo = ar.rllib_config(ppo, env_config, ar.Cluster(num_env_runners=1, restart_failed_runners=False)).build_algo()
+    ar.start_from(algo, model, rms)
+    env = ar.AeolusMultiAgentEnv(env_config)
+    obs = np.concatenate([np.stack(list(env.reset(seed=s)[0].values())) for s in range(6)]).astype(np.float32)
+
+    def runner_actions(runner):
+        # On the remote runner: its module and normalisation, as it would act.
+        norm = runner._env_to_module[ar.SharedObservationNorm][0]
+        z = torch.from_numpy(norm.stats.normalise(obs))
+        return ar.deterministic_actions(runner.module[ar.MODULE], z).numpy()
+
+    remote = algo.env_runner_group.foreach_env_runner(runner_actions, local_env_runner=False)[0]
+    assert np.abs(remote - shipped(obs)).max() <= 1e-5
+    assert np.abs(remote).max() > 0.1
+    with pytest.raises(ValueError, match="net.actor.0.weight"):
+        ar.start_from(algo, ActorCritic(obs.shape[1], 2, [8]), rms)
+    algo.stop()
 
 
 def test_bad_env_config_names_the_key():

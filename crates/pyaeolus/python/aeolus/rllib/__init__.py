@@ -13,7 +13,7 @@ configuration it builds).
 
 from __future__ import annotations
 
-from .algorithm import MODULE, Cluster, export, observation_stats, policy_module, rllib_config
+from .algorithm import MODULE, Cluster, export, observation_stats, policy_module, rllib_config, start_from
 from .callbacks import REWARD_TERMS, AeolusCallbacks
 from .env import ENCOUNTER_ENV, SCENE_ENV, AeolusMultiAgentEnv, EncounterMultiAgentEnv, scene_env_config
 from .learner import AeolusPPOLearner
@@ -39,4 +39,5 @@ __all__ = [
     "policy_module",
     "rllib_config",
     "scene_env_config",
+    "start_from",
 ]

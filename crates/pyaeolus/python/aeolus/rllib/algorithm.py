@@ -17,7 +17,7 @@ from ray.rllib.core.rl_module.multi_rl_module import MultiRLModuleSpec
 from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 
 from ..train.export import export_policy
-from ..train.model import RunningMeanStd
+from ..train.model import ActorCritic, RunningMeanStd
 from ..train.ppo_config import PPOConfig
 from .callbacks import AeolusCallbacks
 from .env import ENCOUNTER_ENV, SCENE_ENV, AeolusMultiAgentEnv
@@ -25,7 +25,7 @@ from .learner import AeolusPPOLearner
 from .module import AeolusPPOModule
 from .normalise import SharedObservationNorm
 
-__all__ = ["MODULE", "Cluster", "rllib_config", "export", "observation_stats", "policy_module"]
+__all__ = ["MODULE", "Cluster", "rllib_config", "export", "observation_stats", "policy_module", "start_from"]
 
 #: The one module every vessel's agent maps to.
 MODULE = "shared"
@@ -189,6 +189,29 @@ def observation_stats(algo) -> RunningMeanStd:
     rms = RunningMeanStd(len(merged["mean"]))
     rms.load_state_dict({"mean": merged["mean"], "var": merged["var"], "count": merged["count"]})
     return rms
+
+
+def start_from(algo, model: ActorCritic, rms: RunningMeanStd) -> None:
+    """Puts `model`'s weights (actor, critic, log-std) in the learner's module and every
+    runner's, and `rms` in every runner's normalisation: fine-tuning, as `aeolus.train`'s
+    `init` (`aeolus.train.trainer.initial_network` reads one). The optimiser starts
+    afresh. The module must have the model's shape (`rllib_config` with its hidden
+    sizes)."""
+    weights = algo.learner_group.get_weights()
+    module = dict(weights[MODULE])
+    for key, value in model.state_dict().items():
+        name = f"net.{key}"
+        have = tuple(module[name].shape) if name in module else None
+        if have != tuple(value.shape):
+            raise ValueError(f"`{name}` of shape {tuple(value.shape)}: the module's is {have}")
+        module[name] = value.detach().cpu().numpy()
+    weights[MODULE] = module
+    algo.learner_group.set_weights(weights)
+    group = algo.env_runner_group
+    # Waited for (RLlib's default timeout of 0 only sends them).
+    group.sync_weights(from_worker_or_learner_group=algo.learner_group, inference_only=True, timeout_seconds=300.0)
+    state = {"mean": rms.mean, "var": rms.var, "count": rms.count}
+    group.foreach_env_runner(lambda r: r._env_to_module[SharedObservationNorm][0].set_state(state), local_env_runner=True)
 
 
 def export(algo, path: str | os.PathLike[str], scene: str, ppo: PPOConfig) -> None:

@@ -4,6 +4,7 @@ decision budget is spent, with `aeolus.train`'s TensorBoard curves, checkpoints 
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import sys
@@ -13,7 +14,8 @@ from typing import Any, Callable
 import numpy as np
 
 from ..train.ppo_config import PPOConfig
-from .algorithm import Cluster, export, rllib_config
+from ..train.trainer import initial_network
+from .algorithm import Cluster, export, rllib_config, start_from
 from .env import AeolusMultiAgentEnv
 
 __all__ = ["train", "iteration_record"]
@@ -99,12 +101,6 @@ def train(
     TensorBoard logs (`tb/`), the RLlib checkpoint (`rllib/`, with `progress.json`) and
     `policy.safetensors`. Returns the history of per-iteration records and the
     algorithm."""
-    if ppo.init is not None:
-        from .._aeolus import ConfigError
-
-        error = ConfigError(f"init = {ppo.init!r}: rllib_train starts from a fresh network; allowed None")
-        error.key = "init"
-        raise error
     # The driver's learner draws the initial network from torch's global generator (each
     # env runner seeds its own from `seed` and its index).
     import torch
@@ -113,13 +109,24 @@ def train(
     probe = AeolusMultiAgentEnv(env_config)
     scene = probe.scene.config_json()
     max_decisions = probe.scene.max_steps / probe.scene.decision_period
+    obs_size = len(probe.scene.observation_bounds()[0])
     probe.close()
-    algo = rllib_config(ppo, env_config, cluster).build_algo()
-    steps_done, writer = 0, None
     checkpoint = os.path.abspath(os.path.join(out, "rllib")) if out else None
+    resuming = bool(resume and checkpoint and os.path.exists(os.path.join(checkpoint, _PROGRESS)))
+    start = None
+    if ppo.init is not None and not resuming:
+        # Fine-tuning: the network of `init`, whose hidden sizes replace `hidden` (a
+        # resumed run's checkpoint holds its network already).
+        start = initial_network(ppo, obs_size)
+        ppo = dataclasses.replace(ppo, hidden=list(start[0].hidden))
+    algo = rllib_config(ppo, env_config, cluster).build_algo()
+    if start is not None:
+        start_from(algo, *start)
+    steps_done, writer = 0, None
     if out:
         os.makedirs(out, exist_ok=True)
-        if resume and checkpoint and os.path.exists(os.path.join(checkpoint, _PROGRESS)):
+        if resuming:
+            assert checkpoint is not None
             algo.restore_from_path(checkpoint)
             with open(os.path.join(checkpoint, _PROGRESS)) as f:
                 steps_done = int(json.load(f)["steps"])

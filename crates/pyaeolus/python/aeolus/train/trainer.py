@@ -20,7 +20,7 @@ from .losses import gae, ppo_losses
 from .model import ActorCritic, RunningMeanStd
 from .ppo_config import PPOConfig
 
-__all__ = ["PPOConfig", "train"]
+__all__ = ["PPOConfig", "initial_network", "train"]
 
 
 def _progress(total: int, done: int):
@@ -281,7 +281,7 @@ def _checkpoint_network(out: str | None) -> list[int] | None:
     return [int(h) for h in hidden] if hidden else None
 
 
-def _initial(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
+def initial_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     """The network and normalisation to start from: `config.init`'s (see `PPOConfig.init`),
     or fresh ones of `config.hidden`. A policy for another observation length is a
     `ConfigError` naming `init`."""
@@ -358,7 +358,7 @@ def train(
     if resumed is not None:
         # The checkpoint holds the network: its shape, not the options', and no init.
         config = dataclasses.replace(config, hidden=resumed, init=None)
-    model, rms = _initial(config, obs_size)
+    model, rms = initial_network(config, obs_size)
     if config.init is not None:
         config = dataclasses.replace(config, hidden=list(model.hidden))
     optimiser = torch.optim.Adam(model.parameters(), lr=config.learning_rate, eps=1e-5)
