@@ -169,7 +169,15 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
     args = [sys.executable, "-m", "aeolus.train", "--config", str(config), "--out", str(out),
             "--hidden", "16", "16", "--buffer-size", "128", "--batch-size", "64",
             "--total-steps", "100000000", "--checkpoint-every", "100000"]
-    child = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT at its default in the child whatever this process inherited (a background
+    # job's is ignored, and an ignored SIGINT stays ignored across exec).
+    child = subprocess.Popen(
+        args,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         # The TensorBoard folder appears once training has begun; then a few updates.
         deadline = time.monotonic() + 120
@@ -178,7 +186,12 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
         time.sleep(4.0)
         assert child.poll() is None, child.stderr.read()
         child.send_signal(signal.SIGINT)
-        stdout, stderr = child.communicate(timeout=60)
+        try:
+            stdout, stderr = child.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            _, stderr = child.communicate()
+            raise AssertionError(f"still running 60 s after Ctrl-C; its stderr ends:\n{stderr[-3000:]}") from None
     finally:
         child.kill()
     assert child.returncode == 130, stderr
@@ -296,3 +309,21 @@ def test_traffic_agents_steer_for_their_waypoints_and_are_not_trained_on(tmp_pat
     state = torch.load(out / "checkpoint.pt", weights_only=False)
     assert state["steps"] == 128 and state["update"] == 2  # 64 steps of one learner each
     assert state["config"]["traffic"] == 1
+
+
+def test_a_first_ctrl_c_waits_for_a_safe_point_and_a_second_interrupts_at_once():
+    import os
+    import signal
+
+    from aeolus.train.interrupt import DeferredInterrupt
+
+    with DeferredInterrupt() as stop:
+        os.kill(os.getpid(), signal.SIGINT)  # handled before the next bytecode: no raise
+        assert stop.requested
+        with pytest.raises(KeyboardInterrupt):
+            stop.check()
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # the handler runs between bytecodes
+                pass
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -14,6 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..train.ppo_config import PPOConfig
+from ..train.interrupt import DeferredInterrupt
 from ..train.trainer import initial_network
 from .algorithm import Cluster, export, rllib_config, start_from
 from .env import AeolusMultiAgentEnv
@@ -148,25 +149,29 @@ def train(
             json.dump({"steps": steps_done, "iteration": algo.iteration}, f)
         export(algo, os.path.join(out, "policy.safetensors"), scene, ppo)
 
+    # Ctrl-C stops after the iteration under way (RLlib's own work is not interrupted).
+    stop = DeferredInterrupt()
     try:
-        while steps_done < ppo.total_steps:
-            result = algo.train()
-            record = iteration_record(result, steps_done, max_decisions)
-            steps_done += record["decisions"]
-            record["steps"] = steps_done
-            history.append(record)
-            if writer is not None:
-                _write_tensorboard(writer, record)
-            if log is not None:
-                log(record)
-            if bar is not None:
-                bar.update(record["decisions"])
-                ret, succ = record.get("mean_return", float("nan")), record.get("success_rate", 0.0)
-                bar.set_postfix(ret=f"{ret:.2f}", succ=f"{succ:.2f}")
-            due = time.perf_counter() - last_save >= 60.0 * ppo.checkpoint_minutes
-            if out and (due or len(history) % ppo.checkpoint_every == 0 or steps_done >= ppo.total_steps):
-                save()
-                last_save = time.perf_counter()
+        with stop:
+            while steps_done < ppo.total_steps:
+                stop.check()
+                result = algo.train()
+                record = iteration_record(result, steps_done, max_decisions)
+                steps_done += record["decisions"]
+                record["steps"] = steps_done
+                history.append(record)
+                if writer is not None:
+                    _write_tensorboard(writer, record)
+                if log is not None:
+                    log(record)
+                if bar is not None:
+                    bar.update(record["decisions"])
+                    ret, succ = record.get("mean_return", float("nan")), record.get("success_rate", 0.0)
+                    bar.set_postfix(ret=f"{ret:.2f}", succ=f"{succ:.2f}")
+                due = time.perf_counter() - last_save >= 60.0 * ppo.checkpoint_minutes
+                if out and (due or len(history) % ppo.checkpoint_every == 0 or steps_done >= ppo.total_steps):
+                    save()
+                    last_save = time.perf_counter()
     except KeyboardInterrupt:
         interrupted = True
         if out:

@@ -16,6 +16,7 @@ import torch
 
 from ..vector import VecEnv
 from .export import export_policy, load_policy
+from .interrupt import DeferredInterrupt
 from .losses import gae, ppo_losses
 from .model import ActorCritic, RunningMeanStd
 from .ppo_config import PPOConfig
@@ -114,7 +115,7 @@ def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
     return np.stack([np.full(len(obs), config.traffic_thrust), yaw], axis=1)
 
 
-def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None):
+def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None):
     """Runs the current policy for `steps` decisions from `obs` (moving `bar`), the agents
     of the mask `traffic` on `traffic_actions` and left out of the buffer; returns the
     buffer and the observations after it."""
@@ -122,6 +123,8 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
     buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1])
     actions = np.zeros((env.num_envs, 2))
     for t in range(steps):
+        if stop is not None:
+            stop.check()
         x = _features(obs[learn], rms, config, update=True)
         with torch.no_grad():
             xt = torch.from_numpy(x)
@@ -172,7 +175,7 @@ def _advantages(buf: _Rollout, model, rms, config: PPOConfig, obs: np.ndarray):
     return val, adv, ret
 
 
-def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig) -> dict[str, float]:
+def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig, stop=None) -> dict[str, float]:
     """`epochs` passes of minibatch steps on the clipped objective; the last losses."""
     flat = lambda a: a.reshape(a.shape[0] * a.shape[1], *a.shape[2:])  # noqa: E731
     b_obs = torch.from_numpy(flat(buf.obs))
@@ -186,6 +189,8 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig)
     for _ in range(config.epochs):
         order = torch.randperm(total)
         for s in range(0, total, mb):
+            if stop is not None:
+                stop.check()
             idx = order[s : s + mb]
             dist = model.distribution(b_obs[idx])
             new_logp = dist.log_prob(b_act[idx]).sum(-1)
@@ -371,32 +376,35 @@ def train(
     bar = _progress(config.total_steps, steps_done)
     t0 = last_save = time.perf_counter()
     interrupted = False
+    # Ctrl-C stops at the next step or minibatch, not inside TensorBoard's writer.
+    stop = DeferredInterrupt()
     try:
-        while steps_done < config.total_steps:
-            # The last buffer is cut to what is left (in whole steps of every agent).
-            steps = min(rollout, -(-(config.total_steps - steps_done) // n))
-            torch.set_num_threads(collect_threads)
-            buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic)
-            torch.set_num_threads(update_threads)
-            learners = obs if traffic is None else obs[~traffic]
-            val, adv, ret = _advantages(buf, model, rms, config, learners)
-            stats = _optimise(model, optimiser, buf, val, adv, ret, config)
-            total = steps * n
-            steps_done += total
-            update += 1
-            record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
-            t0 = time.perf_counter()
-            history.append(record)
-            if writer is not None:
-                _write_tensorboard(writer, record)
-            if log is not None:
-                log(record)
-            if bar is not None:
-                bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
-            due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
-            if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
-                _save(out, model, optimiser, rms, steps_done, update, config, scene)
-                last_save = time.perf_counter()
+        with stop:
+            while steps_done < config.total_steps:
+                # The last buffer is cut to what is left (in whole steps of every agent).
+                steps = min(rollout, -(-(config.total_steps - steps_done) // n))
+                torch.set_num_threads(collect_threads)
+                buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic, stop)
+                torch.set_num_threads(update_threads)
+                learners = obs if traffic is None else obs[~traffic]
+                val, adv, ret = _advantages(buf, model, rms, config, learners)
+                stats = _optimise(model, optimiser, buf, val, adv, ret, config, stop)
+                total = steps * n
+                steps_done += total
+                update += 1
+                record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
+                t0 = time.perf_counter()
+                history.append(record)
+                if writer is not None:
+                    _write_tensorboard(writer, record)
+                if log is not None:
+                    log(record)
+                if bar is not None:
+                    bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
+                due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
+                if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
+                    _save(out, model, optimiser, rms, steps_done, update, config, scene)
+                    last_save = time.perf_counter()
     except KeyboardInterrupt:
         # Ctrl-C: the updates done so far are kept (the buffer being collected is not).
         interrupted = True
