@@ -317,6 +317,19 @@ def test_a_first_ctrl_c_waits_for_a_safe_point_and_a_second_interrupts_at_once()
 
     from aeolus.train.interrupt import DeferredInterrupt
 
+    # Python's own handler, whatever this process inherited (a background job ignores
+    # SIGINT, and DeferredInterrupt leaves an ignored SIGINT alone).
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _first_and_second_ctrl_c(DeferredInterrupt)
+    finally:
+        signal.signal(signal.SIGINT, inherited)
+
+
+def _first_and_second_ctrl_c(DeferredInterrupt):
+    import os
+    import signal
+
     with DeferredInterrupt() as stop:
         os.kill(os.getpid(), signal.SIGINT)  # handled before the next bytecode: no raise
         assert stop.requested
