@@ -205,6 +205,18 @@ fn bad_render_options_are_named() {
     let out = dir.join("frames");
     for (flags, message) in [
         (vec!["--camera", "nobody"], "no such vessel"),
+        (vec!["--camera", "chase:nobody"], "no such vessel"),
+        (vec!["--camera", "fixed:1,2"], "2 numbers, 5 wanted"),
+        (
+            vec!["--camera", "fixed:1,2,3,0,x"],
+            "`x` is not a finite number",
+        ),
+        (vec!["--camera", "fixed:0,0,10,0,95"], "allowed [-90, 90]"),
+        (vec!["--camera", "overview:0,0"], "allowed (0, 90]"),
+        (
+            vec!["--camera", "ego", "--camera", "ego"],
+            "name each camera once",
+        ),
         (vec!["--every", "0"], "--every"),
         (vec!["--fov", "0"], "fov_deg"),
         (vec!["--width", "0"], "width"),
@@ -374,5 +386,122 @@ fn at_night_a_vessel_is_seen_by_its_navigation_lights() {
         "a red lamp by day"
     );
     assert_eq!(labels, 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The vessel names of each image's labels in a COCO file, and whether any is truncated.
+fn labelled(coco: &serde_json::Value) -> Vec<(Vec<String>, bool)> {
+    coco["images"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|image| {
+            let of_image: Vec<&serde_json::Value> = coco["annotations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|a| a["image_id"] == image["id"])
+                .collect();
+            let mut names: Vec<String> = of_image
+                .iter()
+                .map(|a| a["vessel"].as_str().unwrap().to_string())
+                .collect();
+            names.sort();
+            let truncated = of_image.iter().any(|a| a["truncated"] == true);
+            (names, truncated)
+        })
+        .collect()
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+#[test]
+fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
+    let dir = temp("cameras");
+    let path = scenario(&dir);
+    let render = |out: &Path, cameras: &[&str]| {
+        let mut args = vec![
+            "render",
+            path.as_str(),
+            "--frames",
+            "2",
+            "--every",
+            "100",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        for c in cameras {
+            args.extend(["--camera", c]);
+        }
+        let run = aeolus(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+    };
+    let alone = dir.join("alone");
+    render(&alone, &["ego"]);
+    let all = dir.join("all");
+    // A still camera 150 m south of the meeting point, 40 m up, looking north 15° down.
+    let fixed = "fixed:0,-150,40,90,15";
+    let summary = render(&all, &["ego", "overview", fixed]);
+    let folders: Vec<&str> = summary["cameras"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["out"].as_str().unwrap())
+        .collect();
+    let expected: Vec<String> = ["ego", "overview", "fixed_0_-150_40_90_15"]
+        .iter()
+        .map(|f| all.join(f).display().to_string())
+        .collect();
+    assert_eq!(folders, expected);
+    assert_eq!(summary["frames"], 2);
+    // The ego camera draws the same frames beside the others as alone, bit for bit.
+    for frame in ["frame_00000.png", "frame_00001.png"] {
+        assert_eq!(
+            std::fs::read(alone.join(frame)).unwrap(),
+            std::fs::read(all.join("ego").join(frame)).unwrap(),
+            "{frame}"
+        );
+    }
+    // The overview sees both vessels whole in every frame: it is placed to.
+    let both = vec!["ego".to_string(), "target".to_string()];
+    let overview = read_json(&all.join("overview/annotations.json"));
+    assert_eq!(labelled(&overview), vec![(both.clone(), false); 2]);
+    // The still camera sees both, and them move between its frames (2 s at 5 m/s each).
+    let still = read_json(&all.join("fixed_0_-150_40_90_15/annotations.json"));
+    assert_eq!(labelled(&still).len(), 2);
+    assert!(labelled(&still).iter().all(|(names, _)| *names == both));
+    let ego_box = |image: u64| -> Vec<f64> {
+        still["annotations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|a| a["image_id"] == image && a["vessel"] == "ego")
+            .unwrap()["bbox"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let ids: Vec<u64> = still["images"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["id"].as_u64().unwrap())
+        .collect();
+    // The ego heads east, so its box moves right in a camera looking north.
+    assert!(ego_box(ids[1])[0] > ego_box(ids[0])[0] + 1.0);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,5 +1,6 @@
 //! `aeolus render`: a scenario's camera frames as PNG files with their labels in COCO
-//! format (`annotations.json`), and a video of them where ffmpeg is installed.
+//! format (`annotations.json`), and a video of them where ffmpeg is installed; one
+//! folder of them a camera where several are asked for.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -21,17 +22,23 @@ use crate::png_file::write_png;
 pub struct RenderArgs {
     /// Scenario TOML file. [default: the embedded crossing encounter]
     scenario: Option<PathBuf>,
-    /// The camera: a vessel's name for its forward camera, or `chase:NAME` for a camera
-    /// following it (30 m astern, 10 m up). [default: the first vessel's forward camera]
+    /// A camera, repeated for several (each drawn at every frame's instant, into a folder
+    /// of its own under --out): a vessel's name for its forward camera; `chase:NAME` for
+    /// one following it (30 m astern, 10 m up); `overview` for one over all the vessels,
+    /// looking north 45° down from as near as keeps them all in the image
+    /// (`overview:HEADING_DEG,TILT_DEG` to look another way); `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`
+    /// for a still one (m in the world frame; heading counterclockwise from east, tilt
+    /// below the horizontal). [default: the first vessel's forward camera]
     #[arg(long, value_name = "NAME")]
-    camera: Option<String>,
+    camera: Vec<String>,
     /// Frames to render (fewer when the scenario ends first).
     #[arg(long, value_name = "N", default_value_t = 10)]
     frames: usize,
     /// Physics steps between frames (the first frame is at t = 0).
     #[arg(long, value_name = "K", default_value_t = 50)]
     every: u64,
-    /// Output folder: frame_00000.png, … and annotations.json.
+    /// Output folder: frame_00000.png, … and annotations.json; with several cameras, a
+    /// folder of them each, named after the camera (`chase:ego` → `chase_ego`).
     #[arg(long, value_name = "DIR", default_value = "frames")]
     out: PathBuf,
     /// Image width, pixels.
@@ -44,7 +51,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "DEG", default_value_t = 90.0)]
     fov: f64,
     /// Also encode the frames as this video with ffmpeg (skipped, with a warning, where
-    /// ffmpeg is not installed).
+    /// ffmpeg is not installed); with several cameras, one each, the camera's folder name
+    /// added to the file's (`clip.mp4` → `clip_chase_ego.mp4`).
     #[arg(long, value_name = "OUT.mp4")]
     video: Option<PathBuf>,
     /// Seed of the run (overrides the scenario's).
@@ -58,11 +66,12 @@ pub struct RenderArgs {
 /// What `aeolus render` prints.
 #[derive(Debug, Serialize)]
 struct RenderSummary {
+    /// Frames rendered, each camera.
     frames: usize,
+    /// Labels, all cameras.
     labels: usize,
     out: String,
-    annotations: String,
-    video: Option<String>,
+    cameras: Vec<CameraSummary>,
     adapter: String,
     width: u32,
     height: u32,
@@ -71,6 +80,50 @@ struct RenderSummary {
     sim_time_s: f64,
     wall_time_s: f64,
     interrupted: bool,
+}
+
+/// One camera's part of the output.
+#[derive(Debug, Serialize)]
+struct CameraSummary {
+    camera: String,
+    out: String,
+    annotations: String,
+    labels: usize,
+    video: Option<String>,
+}
+
+/// Where one camera's frames go, and their labels.
+struct CameraOutput {
+    name: String,
+    dir: PathBuf,
+    coco: CocoDataset,
+}
+
+/// A camera's folder name: its name with every character but letters, digits, `-` and
+/// `.` made `_`.
+fn folder_name(camera: &str) -> String {
+    camera
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// `path` with `_suffix` before its extension.
+fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let name = match path.extension() {
+        Some(ext) => format!("{stem}_{suffix}.{}", ext.to_string_lossy()),
+        None => format!("{stem}_{suffix}"),
+    };
+    path.with_file_name(name)
 }
 
 pub fn run(args: RenderArgs) -> CliResult {
@@ -90,40 +143,74 @@ pub fn run(args: RenderArgs) -> CliResult {
     camera_spec
         .validate("camera")
         .map_err(|e| CliError::Usage(format!("{e} (--width, --height, --fov)")))?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Usage(format!("cannot create `{}`: {e}", args.out.display())))?;
+    let title = format!(
+        "aeolus render of {}",
+        args.scenario
+            .as_ref()
+            .map_or("the default scenario".into(), |p| p.display().to_string())
+    );
+    // One camera writes into --out itself, as it always has; several, a folder each.
+    let mut outputs: Vec<CameraOutput> = if args.camera.len() <= 1 {
+        vec![CameraOutput {
+            name: args
+                .camera
+                .first()
+                .cloned()
+                .unwrap_or_else(|| "default".into()),
+            dir: args.out.clone(),
+            coco: CocoDataset::new(title.clone()),
+        }]
+    } else {
+        args.camera
+            .iter()
+            .map(|c| CameraOutput {
+                name: c.clone(),
+                dir: args.out.join(folder_name(c)),
+                coco: CocoDataset::new(format!("{title}, camera {c}")),
+            })
+            .collect()
+    };
+    for (i, o) in outputs.iter().enumerate() {
+        if let Some(other) = outputs[..i].iter().find(|p| p.dir == o.dir) {
+            return Err(CliError::Usage(format!(
+                "invalid --camera `{}`: it would write into the folder of `{}`; name each camera once",
+                o.name, other.name
+            )));
+        }
+    }
+    for o in &outputs {
+        std::fs::create_dir_all(&o.dir)
+            .map_err(|e| CliError::Usage(format!("cannot create `{}`: {e}", o.dir.display())))?;
+    }
     let total_steps = (spec.duration / spec.dt).round() as u64;
     let frames = args.frames.min((total_steps / args.every + 1) as usize);
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
-        ProgressBar::new(frames as u64).with_style(ProgressStyle::with_template(
+        ProgressBar::new((frames * outputs.len()) as u64).with_style(ProgressStyle::with_template(
             "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
         )?)
     };
-    let mut coco = CocoDataset::new(format!(
-        "aeolus render of {}",
-        args.scenario
-            .as_ref()
-            .map_or("the default scenario".into(), |p| p.display().to_string())
-    ));
     let started = Instant::now();
     let mut write_error = None;
+    let cameras: Vec<&str> = args.camera.iter().map(String::as_str).collect();
     let options = FramesOptions {
-        camera: args.camera.as_deref(),
+        cameras: &cameras,
         spec: camera_spec,
         frames,
         every: args.every,
         stop: Some(crate::interrupt::stop_flag()),
     };
-    let (run, maker) = scenario_frames(&spec, &base, &options, |world, shot| {
+    let (run, maker) = scenario_frames(&spec, &base, &options, |world, camera, shot| {
+        let output = &mut outputs[camera];
+        let coco = &mut output.coco;
         let name = format!("frame_{:05}.png", coco.images.len());
         let picture = aeolus_sim::picture::Picture {
             width: shot.frame.width as usize,
             height: shot.frame.height as usize,
             rgb: shot.frame.rgb(),
         };
-        if let Err(e) = write_png(&picture, &args.out.join(&name)) {
+        if let Err(e) = write_png(&picture, &output.dir.join(&name)) {
             write_error = Some(e);
             return Err(aeolus_sim::SimError::invalid(
                 "out",
@@ -148,22 +235,39 @@ pub fn run(args: RenderArgs) -> CliResult {
     })?;
     bar.finish_and_clear();
     let interrupted = run.interrupted;
-    let annotations = args.out.join("annotations.json");
-    std::fs::write(&annotations, serde_json::to_vec_pretty(&coco)?)
-        .map_err(|e| CliError::Usage(format!("cannot write `{}`: {e}", annotations.display())))?;
-    let done = coco.images.len();
-    let video = match &args.video {
-        Some(path) if done > 0 => {
-            encode_video(&args.out, path, 1.0 / (args.every as f64 * spec.dt))
-        }
-        _ => None,
-    };
+    let fps = 1.0 / (args.every as f64 * spec.dt);
+    let several = outputs.len() > 1;
+    let mut cameras = Vec::with_capacity(outputs.len());
+    for o in &outputs {
+        // Written even when interrupted: the frames on disk keep their labels.
+        let annotations = o.dir.join("annotations.json");
+        std::fs::write(&annotations, serde_json::to_vec_pretty(&o.coco)?).map_err(|e| {
+            CliError::Usage(format!("cannot write `{}`: {e}", annotations.display()))
+        })?;
+        let video = match &args.video {
+            Some(path) if !o.coco.images.is_empty() => {
+                let path = if several {
+                    with_suffix(path, &folder_name(&o.name))
+                } else {
+                    path.clone()
+                };
+                encode_video(&o.dir, &path, fps)
+            }
+            _ => None,
+        };
+        cameras.push(CameraSummary {
+            camera: o.name.clone(),
+            out: o.dir.display().to_string(),
+            annotations: annotations.display().to_string(),
+            labels: o.coco.annotations.len(),
+            video,
+        });
+    }
     let summary = RenderSummary {
-        frames: done,
-        labels: coco.annotations.len(),
+        frames: run.frames,
+        labels: cameras.iter().map(|c| c.labels).sum(),
         out: args.out.display().to_string(),
-        annotations: annotations.display().to_string(),
-        video,
+        cameras,
         adapter: maker.adapter().to_string(),
         width: args.width,
         height: args.height,
@@ -182,8 +286,8 @@ pub fn run(args: RenderArgs) -> CliResult {
     println!("{}", serde_json::to_string_pretty(&summary)?);
     if interrupted {
         return Err(CliError::Interrupted(format!(
-            "stopped at {:.2} s after {done} frames",
-            run.sim_time_s
+            "stopped at {:.2} s after {} frames",
+            run.sim_time_s, summary.frames
         )));
     }
     Ok(())

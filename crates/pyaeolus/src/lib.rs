@@ -599,57 +599,98 @@ fn frame_to_py<'py>(
     Ok((image, labels))
 }
 
-/// The frames of a scenario's camera (`aeolus render`'s, in memory): `scenario` a TOML
-/// file (None: the embedded default), `camera` a vessel's name or `chase:NAME` (None: the
-/// first vessel's forward camera), a frame at t = 0 and every `every` physics steps,
-/// `frames` of them at most.
+/// `render_scenario`'s `camera`: one camera's name, or several.
+#[derive(FromPyObject)]
+enum CameraChoice {
+    One(String),
+    Several(Vec<String>),
+}
+
+/// The frames of a scenario's cameras (`aeolus render`'s, in memory): `scenario` a TOML
+/// file (None: the embedded default); `camera` a camera as `aeolus render --camera` names
+/// it (a vessel's name, `chase:NAME`, `overview[:HEADING_DEG,TILT_DEG]`,
+/// `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`; None: the first vessel's forward camera) or a list of
+/// them; a frame at t = 0 and every `every` physics steps, `frames` of them at most. One
+/// camera: a list of frames; a list: a dict of them by camera, drawn in one run.
 #[pyfunction]
 #[pyo3(signature = (scenario = None, camera = None, frames = 1, every = 50, width = 640, height = 480, fov_deg = 90.0))]
 #[allow(clippy::too_many_arguments)]
 fn render_scenario<'py>(
     py: Python<'py>,
     scenario: Option<&str>,
-    camera: Option<&str>,
+    camera: Option<CameraChoice>,
     frames: usize,
     every: u64,
     width: u32,
     height: u32,
     fov_deg: f64,
-) -> PyResult<Bound<'py, pyo3::types::PyList>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let spec = aeolus_sim::sensors::CameraSpec {
         width,
         height,
         fov_deg,
         ..Default::default()
     };
+    let (names, several) = match camera {
+        None => (Vec::new(), false),
+        Some(CameraChoice::One(c)) => (vec![c], false),
+        Some(CameraChoice::Several(c)) if c.is_empty() => {
+            return Err(value_error(
+                "camera: an empty list; name at least one camera",
+            ));
+        }
+        Some(CameraChoice::Several(c)) => {
+            if let Some((i, name)) = c.iter().enumerate().find(|(i, n)| c[..*i].contains(n)) {
+                return Err(value_error(format!(
+                    "camera[{i}]: `{name}` is named twice; name each camera once"
+                )));
+            }
+            (c, true)
+        }
+    };
+    let cameras: Vec<&str> = names.iter().map(String::as_str).collect();
+    let count = cameras.len().max(1);
     let run = || -> Result<_, SimError> {
         let (scenario_spec, base) =
             aeolus_sim::scenario_file::scenario_or_default(scenario.map(Path::new))?;
-        let names: Vec<String> = scenario_spec
+        let vessels: Vec<String> = scenario_spec
             .vessels
             .iter()
             .map(|v| v.name.clone())
             .collect();
-        let mut shots = Vec::new();
+        let mut shots: Vec<Vec<_>> = (0..count).map(|_| Vec::new()).collect();
         let options = aeolus_sim::frames::FramesOptions {
-            camera,
+            cameras: &cameras,
             spec,
             frames,
             every,
             stop: None,
         };
-        aeolus_sim::frames::scenario_frames(&scenario_spec, &base, &options, |_, shot| {
-            shots.push(shot);
+        aeolus_sim::frames::scenario_frames(&scenario_spec, &base, &options, |_, c, shot| {
+            shots[c].push(shot);
             Ok(())
         })?;
-        Ok((names, shots))
+        Ok((vessels, shots))
     };
-    let (names, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
-    let out = pyo3::types::PyList::empty(py);
-    for shot in &shots {
-        out.append(frame_to_py(py, shot, Some(&names))?)?;
+    let (vessels, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
+    let lists = shots
+        .iter()
+        .map(|frames| {
+            let out = pyo3::types::PyList::empty(py);
+            for shot in frames {
+                out.append(frame_to_py(py, shot, Some(&vessels))?)?;
+            }
+            Ok(out)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    if !several {
+        return Ok(lists.into_iter().next().expect("one camera").into_any());
     }
-    Ok(out)
+    let out = PyDict::new(py);
+    for (name, list) in names.iter().zip(lists) {
+        out.set_item(name, list)?;
+    }
+    Ok(out.into_any())
 }
 
 #[pyfunction]

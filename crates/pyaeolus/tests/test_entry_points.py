@@ -108,6 +108,29 @@ def test_aeolus_render_returns_a_scenarios_frames_and_labels():
         aeolus.render(str(head_on), camera="nobody")
 
 
+def test_several_cameras_of_one_run_come_as_a_dict_and_match_their_runs_alone():
+    import pathlib
+
+    head_on = str(pathlib.Path(__file__).resolve().parents[3] / "assets" / "scenarios" / "head_on.toml")
+    size = dict(frames=2, every=750, width=480, height=360)
+    cameras = ["ego", "overview", "fixed:0,-200,40,90,10"]
+    shots = aeolus.render(head_on, camera=cameras, **size)
+    assert list(shots) == cameras and all(len(shots[c]) == 2 for c in cameras)
+    # Each camera draws, beside the others, what it draws alone, bit for bit.
+    for camera in ["overview", "fixed:0,-200,40,90,10"]:
+        alone = aeolus.render(head_on, camera=camera, **size)
+        for (rgb, labels), (rgb_alone, labels_alone) in zip(shots[camera], alone):
+            assert np.array_equal(rgb, rgb_alone) and labels == labels_alone
+    # The overview camera is placed to see every vessel whole.
+    for _, labels in shots["overview"]:
+        assert sorted(label["name"] for label in labels) == ["ego", "target"]
+        assert not any(label["truncated"] for label in labels)
+    with pytest.raises(ValueError, match="named twice"):
+        aeolus.render(head_on, camera=["ego", "ego"])
+    with pytest.raises(ValueError, match="empty list"):
+        aeolus.render(head_on, camera=[])
+
+
 def test_the_parallel_env_and_vec_env_render_the_whole_scene():
     vec = aeolus.VecEnv(grid=2, agents_per_area=1, render_mode="rgb_array")
     vec.reset(seed=0)

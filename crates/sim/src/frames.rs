@@ -1,8 +1,9 @@
-//! Camera frames of a world (feature `render`): what a camera on a vessel, or one
-//! following it, sees of the world's own data — the sea the hulls float on, the hulls at
-//! their rigid-body poses, the islands' heightmaps, under the scenario's `[weather]` (the
-//! weather that dims the phenomenological detector) — and the labels of the vessels in
-//! view ([`aeolus_render::labels`]).
+//! Camera frames of a world (feature `render`): what a camera on a vessel, one
+//! following it, one over the whole scene or one fixed in the world sees of the world's
+//! own data — the sea the hulls float on, the hulls at their rigid-body poses, the
+//! islands' heightmaps, under the scenario's `[weather]` (the weather that dims the
+//! phenomenological detector) — and the labels of the vessels in view
+//! ([`aeolus_render::labels`]).
 
 use aeolus_render::{
     Atmosphere, Frame, HULL_PAINTS, Label, Mesh, Rasteriser, SEA_COLOUR, Scene, Sea, WaterGrid,
@@ -34,6 +35,23 @@ pub enum CameraMount {
         /// Height above the still water, m.
         above: f64,
     },
+    /// Fixed in the world.
+    Fixed {
+        /// Where it is and which way it looks.
+        pose: CameraPose,
+    },
+    /// Over the whole scene: looking along `heading` and down by `tilt` at the vessels'
+    /// centroid, from the nearest distance at which every hull, `margin` m around it
+    /// included, is inside the image (and at least [`OVERVIEW_MIN_DISTANCE`]). It is placed
+    /// afresh each frame, so it follows the vessels and draws back as they spread.
+    Overview {
+        /// Heading of the optical axis, rad counterclockwise from east.
+        heading: f64,
+        /// Depression of the optical axis, rad, in (0, π/2].
+        tilt: f64,
+        /// Clearance kept around each hull's bounding sphere, m.
+        margin: f64,
+    },
 }
 
 /// A camera in a world: its intrinsics and where it is.
@@ -49,69 +67,230 @@ pub struct WorldCamera {
 pub const CHASE_BEHIND: f64 = 30.0;
 /// Height of a chase camera above the still water, m.
 pub const CHASE_ABOVE: f64 = 10.0;
+/// Heading of the default overview camera, rad: looking north, so that east is to the
+/// right of the image as on a chart.
+pub const OVERVIEW_HEADING: f64 = std::f64::consts::FRAC_PI_2;
+/// Depression of the default overview camera, rad (45°).
+pub const OVERVIEW_TILT: f64 = std::f64::consts::FRAC_PI_4;
+/// Clearance the overview camera keeps around each hull, m.
+pub const OVERVIEW_MARGIN: f64 = 5.0;
+/// The overview camera comes no nearer its look-at point than this, m.
+pub const OVERVIEW_MIN_DISTANCE: f64 = 20.0;
+
+/// What `--camera` takes, for the error messages.
+const CAMERA_CHOICES: &str = "a vessel's name, chase:NAME, overview[:HEADING_DEG,TILT_DEG] \
+     or fixed:X,Y,Z,HEADING_DEG,TILT_DEG";
 
 impl WorldCamera {
-    /// The camera `choice` names in `world`: a vessel's name for its forward camera,
-    /// `chase:NAME` for one following it ([`CHASE_BEHIND`] astern, [`CHASE_ABOVE`] up);
-    /// `None` for the first vessel's forward camera.
+    /// The camera `choice` names in `world`; `None` is the first vessel's forward camera.
+    ///
+    /// - `NAME`: that vessel's forward camera (a vessel's name wins over the words below);
+    /// - `chase:NAME`: following it, [`CHASE_BEHIND`] astern and [`CHASE_ABOVE`] up;
+    /// - `overview`, or `overview:HEADING_DEG,TILT_DEG`: over all the vessels
+    ///   ([`CameraMount::Overview`]; by default looking north, 45° down);
+    /// - `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`: still, at (X, Y, Z) m in the world frame,
+    ///   its axis at HEADING_DEG counterclockwise from east and TILT_DEG below the
+    ///   horizontal (as scenario files give headings: degrees, counterclockwise from east).
     pub fn named(world: &World, choice: Option<&str>, spec: CameraSpec) -> Result<Self, SimError> {
-        let (chase, name) = match choice {
-            None => (false, None),
-            Some(c) => match c.strip_prefix("chase:") {
-                Some(name) => (true, Some(name)),
-                None => (false, Some(c)),
-            },
+        let names = || -> Vec<&str> { world.vessels.iter().map(|v| v.name.as_str()).collect() };
+        let missing = |name: &str| {
+            SimError::invalid(
+                "camera",
+                format!(
+                    "`{name}`: no such vessel; the scenario's vessels are {:?} (a camera is {CAMERA_CHOICES})",
+                    names()
+                ),
+            )
         };
-        let vessel = match name {
-            None => 0,
-            Some(name) => world
+        let vessel = |name: &str| {
+            world
                 .vessels
                 .iter()
                 .position(|v| v.name == name)
-                .ok_or_else(|| {
-                    let names: Vec<&str> = world.vessels.iter().map(|v| v.name.as_str()).collect();
-                    SimError::invalid(
-                        "camera",
-                        format!("`{name}`: no such vessel; the scenario's vessels are {names:?} (or chase:NAME)"),
-                    )
-                })?,
+                .ok_or_else(|| missing(name))
         };
-        let mount = if chase {
+        let Some(choice) = choice else {
+            if world.vessels.is_empty() {
+                return Err(SimError::invalid(
+                    "camera",
+                    "the scenario has no vessel to carry the default camera",
+                ));
+            }
+            return Ok(Self {
+                spec,
+                mount: CameraMount::Onboard { vessel: 0 },
+            });
+        };
+        let mount = if let Some(i) = world.vessels.iter().position(|v| v.name == choice) {
+            CameraMount::Onboard { vessel: i }
+        } else if let Some(name) = choice.strip_prefix("chase:") {
             CameraMount::Chase {
-                vessel,
+                vessel: vessel(name)?,
                 behind: CHASE_BEHIND,
                 above: CHASE_ABOVE,
             }
+        } else if choice == "overview" {
+            CameraMount::Overview {
+                heading: OVERVIEW_HEADING,
+                tilt: OVERVIEW_TILT,
+                margin: OVERVIEW_MARGIN,
+            }
+        } else if let Some(numbers) = choice.strip_prefix("overview:") {
+            let [heading, tilt] = numbers_of(choice, numbers)?;
+            if !(tilt > 0.0 && tilt <= 90.0) {
+                return Err(SimError::invalid(
+                    "camera",
+                    format!("`{choice}`: tilt {tilt}°: allowed (0, 90]° below the horizontal"),
+                ));
+            }
+            CameraMount::Overview {
+                heading: heading.to_radians(),
+                tilt: tilt.to_radians(),
+                margin: OVERVIEW_MARGIN,
+            }
+        } else if let Some(numbers) = choice.strip_prefix("fixed:") {
+            let [x, y, z, heading, tilt] = numbers_of(choice, numbers)?;
+            if tilt.abs() > 90.0 {
+                return Err(SimError::invalid(
+                    "camera",
+                    format!("`{choice}`: tilt {tilt}°: allowed [-90, 90]°"),
+                ));
+            }
+            CameraMount::Fixed {
+                pose: CameraPose {
+                    position: DVec3::new(x, y, z),
+                    heading: heading.to_radians(),
+                    tilt: tilt.to_radians(),
+                },
+            }
         } else {
-            CameraMount::Onboard { vessel }
+            return Err(missing(choice));
         };
         Ok(Self { spec, mount })
     }
 
-    /// The vessel the camera is on or follows.
-    pub fn vessel(&self) -> usize {
+    /// The vessel the camera is on or follows; `None` for a fixed or overview camera.
+    pub fn vessel(&self) -> Option<usize> {
         match self.mount {
-            CameraMount::Onboard { vessel } | CameraMount::Chase { vessel, .. } => vessel,
+            CameraMount::Onboard { vessel } | CameraMount::Chase { vessel, .. } => Some(vessel),
+            CameraMount::Fixed { .. } | CameraMount::Overview { .. } => None,
         }
     }
 
     /// Where the camera is in `world` now.
     pub fn pose(&self, world: &World) -> CameraPose {
-        let vessel = self.vessel();
-        let (cog, heading) = (world.centre_of_gravity(vessel), world.heading(vessel));
+        let on = |vessel: usize| (world.centre_of_gravity(vessel), world.heading(vessel));
         match self.mount {
-            CameraMount::Onboard { .. } => CameraPose::mounted(&self.spec, cog, heading),
-            CameraMount::Chase { behind, above, .. } => CameraPose {
-                position: DVec3::new(
-                    cog.x - behind * heading.cos(),
-                    cog.y - behind * heading.sin(),
-                    above,
-                ),
+            CameraMount::Onboard { vessel } => {
+                let (cog, heading) = on(vessel);
+                CameraPose::mounted(&self.spec, cog, heading)
+            }
+            CameraMount::Chase {
+                vessel,
+                behind,
+                above,
+            } => {
+                let (cog, heading) = on(vessel);
+                CameraPose {
+                    position: DVec3::new(
+                        cog.x - behind * heading.cos(),
+                        cog.y - behind * heading.sin(),
+                        above,
+                    ),
+                    heading,
+                    tilt: 0.0,
+                }
+            }
+            CameraMount::Fixed { pose } => pose,
+            CameraMount::Overview {
                 heading,
-                tilt: 0.0,
-            },
+                tilt,
+                margin,
+            } => {
+                let spheres: Vec<(DVec3, f64)> = (0..world.vessels.len())
+                    .map(|i| {
+                        let cog = world.vessels[i].vessel.cog;
+                        let radius = world.vessels[i]
+                            .vessel
+                            .mesh
+                            .vertices
+                            .iter()
+                            .map(|&v| (v - cog).length())
+                            .fold(0.0, f64::max);
+                        (world.centre_of_gravity(i), radius + margin)
+                    })
+                    .collect();
+                overview_pose(&self.spec, &spheres, heading, tilt)
+            }
         }
     }
+}
+
+/// The numbers after the colon of `choice` (`numbers`, comma-separated), exactly `N`.
+fn numbers_of<const N: usize>(choice: &str, numbers: &str) -> Result<[f64; N], SimError> {
+    let bad = |why: String| {
+        SimError::invalid(
+            "camera",
+            format!("`{choice}`: {why} (a camera is {CAMERA_CHOICES})"),
+        )
+    };
+    let parsed: Vec<f64> = numbers
+        .split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("`{}` is not a finite number", s.trim())))
+        })
+        .collect::<Result<_, _>>()?;
+    parsed
+        .try_into()
+        .map_err(|p: Vec<f64>| bad(format!("{} numbers, {N} wanted", p.len())))
+}
+
+/// The pose looking along `heading`, down by `tilt`, at the centroid of the `spheres`
+/// (centre, radius; world frame, m) from the least distance D at which every sphere lies
+/// inside the image of `spec` (and at least [`OVERVIEW_MIN_DISTANCE`]).
+///
+/// With q the offset of a sphere's centre from the look-at point in the camera's axes
+/// (right, down, forward), the camera at look-at − D·forward sees it at (q_x, q_y, q_z + D);
+/// it is inside the side planes x = ±z·tan(α/2) (α the horizontal field of view) when its
+/// distance to each, (z·tan(α/2) − |x|)·cos(α/2), is at least its radius r:
+/// D ≥ (|q_x| + r/cos(α/2))/tan(α/2) − q_z, and likewise with q_y and the vertical field
+/// of view. D is the largest of these bounds, so the nearest sphere to an edge touches it.
+pub fn overview_pose(
+    spec: &CameraSpec,
+    spheres: &[(DVec3, f64)],
+    heading: f64,
+    tilt: f64,
+) -> CameraPose {
+    let look_at = if spheres.is_empty() {
+        DVec3::ZERO
+    } else {
+        spheres.iter().map(|s| s.0).sum::<DVec3>() / spheres.len() as f64
+    };
+    let mut pose = CameraPose {
+        position: look_at,
+        heading,
+        tilt,
+    };
+    let [right, down, forward] = pose.axes();
+    let half_h = 0.5 * spec.fov_deg.to_radians();
+    let half_v = (half_h.tan() * spec.height as f64 / spec.width as f64).atan();
+    let bound = |across: f64, along: f64, r: f64, half: f64| {
+        (across.abs() + r / half.cos()) / half.tan() - along
+    };
+    let distance = spheres
+        .iter()
+        .map(|&(centre, r)| {
+            let q = centre - look_at;
+            let (x, y, z) = (q.dot(right), q.dot(down), q.dot(forward));
+            bound(x, z, r, half_h).max(bound(y, z, r, half_v))
+        })
+        .fold(OVERVIEW_MIN_DISTANCE, f64::max);
+    pose.position = look_at - distance * forward;
+    pose
 }
 
 /// One frame of a world and the labels of the vessels in it.
@@ -246,14 +425,12 @@ impl FrameMaker {
         camera: &WorldCamera,
         seed: u64,
     ) -> Result<CameraFrame, SimError> {
-        if camera.vessel() >= world.vessels.len() {
+        if let Some(vessel) = camera.vessel()
+            && vessel >= world.vessels.len()
+        {
             return Err(SimError::invalid(
                 "camera",
-                format!(
-                    "vessel {}: the world has {}",
-                    camera.vessel(),
-                    world.vessels.len()
-                ),
+                format!("vessel {vessel}: the world has {}", world.vessels.len()),
             ));
         }
         if camera.spec != *self.rasteriser.spec() {
@@ -321,7 +498,7 @@ impl FrameMaker {
         let frame = self.rasteriser.render(&pose, &scene)?;
         let own = match camera.mount {
             CameraMount::Onboard { vessel } => Some(vessel),
-            CameraMount::Chase { .. } => None,
+            _ => None,
         };
         let labels = labels(&camera.spec, &pose, &scene, &frame)
             .into_iter()
@@ -340,7 +517,7 @@ impl FrameMaker {
 /// What [`scenario_frames`] did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FramesRun {
-    /// Frames rendered.
+    /// Frames rendered, each camera.
     pub frames: usize,
     /// Simulated time at the end, s.
     pub sim_time_s: f64,
@@ -351,12 +528,12 @@ pub struct FramesRun {
 /// Which frames [`scenario_frames`] renders.
 #[derive(Clone, Copy, Debug)]
 pub struct FramesOptions<'a> {
-    /// The camera, as [`WorldCamera::named`] reads it (None: the first vessel's forward
-    /// camera).
-    pub camera: Option<&'a str>,
-    /// Its intrinsics.
+    /// The cameras, as [`WorldCamera::named`] reads them, all drawn at each frame's
+    /// instant (none: the first vessel's forward camera).
+    pub cameras: &'a [&'a str],
+    /// Their intrinsics.
     pub spec: CameraSpec,
-    /// Frames at most (fewer when the scenario ends first).
+    /// Frames at most, each camera (fewer when the scenario ends first).
     pub frames: usize,
     /// Physics steps between frames, at least 1.
     pub every: u64,
@@ -364,17 +541,17 @@ pub struct FramesOptions<'a> {
     pub stop: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
-/// Runs the scenario `spec` (files relative to `base`) and hands `on_frame` the frame of
-/// the camera of `options` at t = 0 and every `every` physics steps after. Returns the
-/// frame maker too, for its adapter and timings.
+/// Runs the scenario `spec` (files relative to `base`) and hands `on_frame` the world, the
+/// camera's index in `options.cameras` and its frame, for every camera at t = 0 and every
+/// `every` physics steps after. Returns the frame maker too, for its adapter and timings.
 pub fn scenario_frames(
     spec: &crate::world::ScenarioSpec,
     base: &std::path::Path,
     options: &FramesOptions<'_>,
-    mut on_frame: impl FnMut(&World, CameraFrame) -> Result<(), SimError>,
+    mut on_frame: impl FnMut(&World, usize, CameraFrame) -> Result<(), SimError>,
 ) -> Result<(FramesRun, FrameMaker), SimError> {
     let FramesOptions {
-        camera,
+        cameras,
         spec: camera_spec,
         frames,
         every,
@@ -388,8 +565,15 @@ pub fn scenario_frames(
     let model = WorldModel::compile(spec, base)?;
     let mut world = World::new(model.clone(), spec.seed)?;
     let mut pilots = Pilots::new(&model);
-    let camera = WorldCamera::named(&world, camera, camera_spec)?;
-    let mut maker = FrameMaker::new(&model, &camera.spec)?;
+    let cameras: Vec<WorldCamera> = if cameras.is_empty() {
+        vec![WorldCamera::named(&world, None, camera_spec)?]
+    } else {
+        cameras
+            .iter()
+            .map(|&c| WorldCamera::named(&world, Some(c), camera_spec))
+            .collect::<Result<_, _>>()?
+    };
+    let mut maker = FrameMaker::new(&model, &camera_spec)?;
     let total_steps = (spec.duration / spec.dt).round() as u64;
     let frames = frames.min((total_steps / every + 1) as usize);
     let stopped = || stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed));
@@ -409,10 +593,100 @@ pub fn scenario_frames(
                 world.step();
             }
         }
-        let shot = maker.render(&world, &camera, spec.seed.wrapping_add(k as u64))?;
-        on_frame(&world, shot)?;
+        // Every camera's frame k has the same rain and snow seed: one instant, one sky.
+        for (c, camera) in cameras.iter().enumerate() {
+            let shot = maker.render(&world, camera, spec.seed.wrapping_add(k as u64))?;
+            on_frame(&world, c, shot)?;
+        }
         run.frames += 1;
     }
     run.sim_time_s = world.time;
     Ok((run, maker))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+    use rand::{Rng, SeedableRng};
+
+    /// Signed distances of a sphere from the four planes bounding the image of `spec`
+    /// seen from `pose`, positive inside, each less the radius: the planes are built
+    /// from the pixel rays of the image's corners, independently of [`overview_pose`]'s
+    /// closed form.
+    fn clearances(spec: &CameraSpec, pose: &CameraPose, centre: DVec3, r: f64) -> [f64; 4] {
+        let (w, h) = (spec.width as f64, spec.height as f64);
+        let corners = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(w, 0.0),
+            DVec2::new(w, h),
+            DVec2::new(0.0, h),
+        ]
+        .map(|c| pose.pixel_ray(spec, c));
+        let middle = pose.pixel_ray(spec, DVec2::new(0.5 * w, 0.5 * h));
+        let d = centre - pose.position;
+        std::array::from_fn(|k| {
+            let mut n = corners[k].cross(corners[(k + 1) % 4]).normalize();
+            if n.dot(middle) < 0.0 {
+                n = -n;
+            }
+            n.dot(d) - r
+        })
+    }
+
+    #[test]
+    fn the_overview_camera_is_as_near_as_keeps_every_hull_in_the_image() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for trial in 0..200 {
+            let spec = CameraSpec {
+                width: rng.random_range(64..1280),
+                height: rng.random_range(48..960),
+                fov_deg: rng.random_range(30.0..120.0),
+                ..CameraSpec::default()
+            };
+            let n = rng.random_range(1..6);
+            let spheres: Vec<(DVec3, f64)> = (0..n)
+                .map(|_| {
+                    let p = DVec3::new(
+                        rng.random_range(-400.0..400.0),
+                        rng.random_range(-400.0..400.0),
+                        rng.random_range(-1.0..1.0),
+                    );
+                    (p, rng.random_range(3.0..40.0))
+                })
+                .collect();
+            let heading = rng.random_range(-3.2..3.2);
+            let tilt = rng.random_range(0.2..std::f64::consts::FRAC_PI_2);
+            let pose = overview_pose(&spec, &spheres, heading, tilt);
+            assert_eq!((pose.heading, pose.tilt), (heading, tilt));
+            let worst = spheres
+                .iter()
+                .flat_map(|&(c, r)| clearances(&spec, &pose, c, r))
+                .fold(f64::INFINITY, f64::min);
+            // Every sphere inside, and the nearest one touching an edge (unless the
+            // camera is held off at its least distance).
+            assert!(
+                worst > -1e-6,
+                "trial {trial}: a sphere is {worst} m outside"
+            );
+            let centroid = spheres.iter().map(|s| s.0).sum::<DVec3>() / n as f64;
+            let distance = (centroid - pose.position).length();
+            if distance > OVERVIEW_MIN_DISTANCE + 1e-9 {
+                assert!(worst < 1e-6, "trial {trial}: {worst} m to spare");
+            }
+            // And the look-at point is on the optical axis.
+            let axis = pose.axes()[2];
+            assert!((centroid - pose.position).normalize().dot(axis) > 1.0 - 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_lone_small_vessel_is_seen_from_the_least_distance() {
+        let spec = CameraSpec::default();
+        let pose = overview_pose(&spec, &[(DVec3::new(10.0, 20.0, 0.0), 1.0)], 0.3, 0.5);
+        let d = (DVec3::new(10.0, 20.0, 0.0) - pose.position).length();
+        assert!((d - OVERVIEW_MIN_DISTANCE).abs() < 1e-9, "{d}");
+        // 45° down from OVERVIEW_MIN_DISTANCE: the camera is above the water.
+        assert!((pose.position.z - OVERVIEW_MIN_DISTANCE * 0.5f64.sin()).abs() < 1e-9);
+    }
 }

@@ -46,7 +46,7 @@ __all__ = [
 def render(
     scenario: str | None = None,
     *,
-    camera: str | None = None,
+    camera: str | list[str] | None = None,
     frames: int = 1,
     every: int = 50,
     width: int = 640,
@@ -55,15 +55,23 @@ def render(
 ):
     """A scenario's camera frames, as `aeolus render` draws them, in memory: a list of
     (rgb uint8 (height, width, 3), labels) at t = 0 and every `every` physics steps.
-    `scenario` is a TOML file (None: the embedded default); `camera` a vessel's name for
-    its forward camera or `chase:NAME` (None: the first vessel's). Each label is a dict:
-    `vessel` (index), `name`, `bbox` [x, y, width, height] in pixels, `truncated`,
-    `visible_pixels`, `distance_m`, `contrast`."""
+    `scenario` is a TOML file (None: the embedded default); `camera` a camera as
+    `aeolus render --camera` names it: a vessel's name for its forward camera, `chase:NAME`
+    for one following it, `overview` (or `overview:HEADING_DEG,TILT_DEG`) for one over all
+    the vessels, `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` for a still one (None: the first
+    vessel's forward camera). A list of cameras draws them all in one run and returns a
+    dict of frame lists by camera. Each label is a dict: `vessel` (index), `name`, `bbox`
+    [x, y, width, height] in pixels, `truncated`, `visible_pixels`, `distance_m`,
+    `contrast`."""
     from ._aeolus import render_scenario
     from ._frames import before_first_frame
 
     before_first_frame()
-    return render_scenario(None if scenario is None else str(scenario), camera, frames, every, width, height, fov_deg)
+    return render_scenario(
+        None if scenario is None else str(scenario),
+        list(camera) if isinstance(camera, (list, tuple)) else camera,
+        frames, every, width, height, fov_deg,
+    )
 
 
 def parallel_env(config=None, **overrides):

@@ -1,6 +1,6 @@
 """Type stubs of the extension module `aeolus._aeolus` (pyo3)."""
 
-from typing import Any, final
+from typing import Any, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -124,6 +124,7 @@ def builtin_policy(name: str) -> bytes:
 def evaluate_json(suite: str, own: str = "autopilot", repeat: int = 1, seed: int = 0) -> str:
     """A COLREG encounter suite run under `own`; the report as JSON."""
 
+@overload
 def render_scenario(
     scenario: str | None = None,
     camera: str | None = None,
@@ -132,8 +133,19 @@ def render_scenario(
     width: int = 640,
     height: int = 480,
     fov_deg: float = 90.0,
-) -> list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]:
-    """A scenario's camera frames and their labels, a frame every `every` physics steps."""
+) -> list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]: ...
+@overload
+def render_scenario(
+    scenario: str | None,
+    camera: list[str],
+    frames: int = 1,
+    every: int = 50,
+    width: int = 640,
+    height: int = 480,
+    fov_deg: float = 90.0,
+) -> dict[str, list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]]:
+    """A scenario's camera frames and their labels, a frame every `every` physics steps;
+    with a list of cameras, a dict of them by camera."""
 
 def set_threads(threads: int) -> None:
     """Worker threads (0: one per core); each process, a forked one included, has its own pool."""

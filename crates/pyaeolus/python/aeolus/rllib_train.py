@@ -10,12 +10,11 @@ checkpoints, exporting the same `policy.safetensors`. Needs `aeolus-usv[ray]`.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
 from .train.cli import parser as train_parser
-from .train.cli import missing, ppo_config, suppress
+from .train.cli import finish, missing, parse, ppo_config, suppress
 
 __all__ = ["main", "parser"]
 
@@ -69,8 +68,7 @@ def parser(suppress_defaults: bool = False) -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    a = parser().parse_args(argv)
-    given = vars(parser(suppress_defaults=True).parse_args(argv))
+    a, given = parse(parser, argv)
     try:
         import ray
     except ModuleNotFoundError as e:
@@ -102,12 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         eval_suite=a.eval_suite,
         eval_every=a.eval_every,
     )
-    result = train(config, env_config, out=a.out, resume=a.resume, cluster=cluster)
-    last = result["history"][-1] if result["history"] else {}
-    summary = {k: v for k, v in last.items() if isinstance(v, (int, float))}
-    summary["interrupted"] = result["interrupted"]
-    print(json.dumps(summary, indent=2))
-    return 130 if summary["interrupted"] else 0
+    return finish(train(config, env_config, out=a.out, resume=a.resume, cluster=cluster))
 
 
 if __name__ == "__main__":

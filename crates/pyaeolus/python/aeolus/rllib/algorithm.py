@@ -81,10 +81,14 @@ def _to_shared(agent_id, episode=None, **kwargs) -> str:
     return MODULE
 
 
-def rllib_config(ppo: PPOConfig, env_config: dict[str, Any], cluster: Cluster | None = None) -> RLlibPPOConfig:
+def rllib_config(
+    ppo: PPOConfig, env_config: dict[str, Any], cluster: Cluster | None = None, learners: int | None = None
+) -> RLlibPPOConfig:
     """RLlib's `PPOConfig` for `ppo` on `aeolus/Scene` with `env_config`
     (`scene_env_config(...)`), spread as `cluster` says (default: one env runner, the
     update on the driver), evaluating on `aeolus/Encounter` if it names a suite.
+    `learners` is the scene's number of learning agents (None: a scene is built to count
+    them).
 
     What maps onto RLlib's names: buffer_size (decisions) → train_batch_size_per_learner
     (env steps: buffer_size // n for n learners a scene), batch_size → minibatch_size,
@@ -97,7 +101,10 @@ def rllib_config(ppo: PPOConfig, env_config: dict[str, Any], cluster: Cluster | 
     trajectories where each runner's sample ends rather than every `time_horizon` steps.
     """
     cluster = cluster or Cluster()
-    learners = len(AeolusMultiAgentEnv(env_config).possible_agents)
+    if learners is None:
+        probe = AeolusMultiAgentEnv(env_config)
+        learners = len(probe.possible_agents)
+        probe.close()
     if ppo.value_clip is not None:
         # RLlib clamps the squared value error, `aeolus.train` clips the value's update:
         # only "no clip" means the same in both.

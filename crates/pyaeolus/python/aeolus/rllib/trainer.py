@@ -111,6 +111,7 @@ def train(
     scene = probe.scene.config_json()
     max_decisions = probe.scene.max_steps / probe.scene.decision_period
     obs_size = len(probe.scene.observation_bounds()[0])
+    learners = len(probe.possible_agents)
     probe.close()
     checkpoint = os.path.abspath(os.path.join(out, "rllib")) if out else None
     resuming = bool(resume and checkpoint and os.path.exists(os.path.join(checkpoint, _PROGRESS)))
@@ -120,7 +121,7 @@ def train(
         # resumed run's checkpoint holds its network already).
         start = initial_network(ppo, obs_size)
         ppo = dataclasses.replace(ppo, hidden=list(start[0].hidden))
-    algo = rllib_config(ppo, env_config, cluster).build_algo()
+    algo = rllib_config(ppo, env_config, cluster, learners=learners).build_algo()
     if start is not None:
         start_from(algo, *start)
     steps_done, writer = 0, None

@@ -8,7 +8,7 @@ import dataclasses
 import json
 import sys
 import tomllib
-from typing import Any
+from typing import Any, Callable
 
 from .._aeolus import ConfigError
 
@@ -154,9 +154,26 @@ def missing(command: str, error: ModuleNotFoundError, extra: str, what: str) -> 
     return 2
 
 
+def parse(
+    make: Callable[..., argparse.ArgumentParser], argv: list[str] | None
+) -> tuple[argparse.Namespace, dict[str, Any]]:
+    """`argv` parsed by the parser `make()` builds, and the options given on it alone (the
+    parse of `make(suppress_defaults=True)`), which override a config file's [ppo]."""
+    return make().parse_args(argv), vars(make(suppress_defaults=True).parse_args(argv))
+
+
+def finish(result: dict[str, Any]) -> int:
+    """Prints a training run's last record (its numbers) and whether it was interrupted as
+    JSON; the exit status: 130 when interrupted (Ctrl-C), 0 otherwise."""
+    last = result["history"][-1] if result["history"] else {}
+    summary = {k: v for k, v in last.items() if isinstance(v, (int, float))}
+    summary["interrupted"] = bool(result.get("interrupted", False))
+    print(json.dumps(summary, indent=2))
+    return 130 if summary["interrupted"] else 0
+
+
 def main(argv: list[str] | None = None) -> int:
-    a = parser().parse_args(argv)
-    given = vars(parser(suppress_defaults=True).parse_args(argv))
+    a, given = parse(parser, argv)
     try:
         from .trainer import train
     except ModuleNotFoundError as e:
@@ -165,9 +182,4 @@ def main(argv: list[str] | None = None) -> int:
 
     config = ppo_config(a, given)
     env = VecEnv(a.config)
-    result = train(env, config, out=a.out, resume=a.resume)
-    last = result["history"][-1] if result["history"] else {}
-    summary = {k: v for k, v in last.items() if isinstance(v, (int, float))}
-    summary["interrupted"] = result.get("interrupted", False)
-    print(json.dumps(summary, indent=2))
-    return 130 if summary["interrupted"] else 0
+    return finish(train(env, config, out=a.out, resume=a.resume))
