@@ -256,6 +256,24 @@ def test_init_fine_tunes_from_a_checkpoint_or_an_exported_policy(tmp_path):
     assert e.value.key == "init"
 
 
+def test_init_log_std_sets_the_spread_and_leaves_the_mean_as_loaded():
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import initial_network
+
+    fresh, _ = initial_network(PPOConfig(hidden=[8], init_log_std=-1.5), 10)
+    assert torch.equal(fresh.log_std.detach(), torch.full((2,), -1.5))
+    # The shipped policy keeps its own spread unless the option is set; its mean is the same.
+    shipped, _ = initial_network(PPOConfig(init="builtin:colav"), 296)
+    narrowed, _ = initial_network(PPOConfig(init="builtin:colav", init_log_std=-0.5), 296)
+    assert not torch.allclose(shipped.log_std, narrowed.log_std)
+    assert torch.equal(narrowed.log_std.detach(), torch.full((2,), -0.5))
+    x = torch.randn(5, 296)
+    assert torch.equal(shipped.actor(x), narrowed.actor(x))
+    with pytest.raises(aeolus.ConfigError, match="finite") as e:
+        initial_network(PPOConfig(hidden=[8], init_log_std=float("nan")), 10)
+    assert e.value.key == "init_log_std"
+
+
 def test_the_learning_curves_are_drawn_from_the_tensorboard_logs(tmp_path):
     pytest.importorskip("PIL")
     from PIL import Image

@@ -51,6 +51,12 @@ class PPOConfig:
     normalisation; the critic starts afresh) or a built-in name (`builtin:colav`). The
     optimiser, counts and logs start afresh; its hidden sizes replace `hidden`. A path
     is relative to the working directory. None: a fresh network."""
+    init_log_std: float | None = None
+    """Set the policy's log standard deviation, every action, to this at the start of a
+    run (after `init` is loaded; not on `--resume`). None: as loaded, or −0.5 in a fresh
+    network. Why: under the entropy bonus the actions' spread keeps growing once most
+    samples saturate at the action bounds (where a wider spread no longer changes what is
+    done, so nothing pulls it back); a fine-tuning run starts from the narrower spread."""
     checkpoint_every: int = 10
     """Updates between checkpoints (and policy exports)."""
     checkpoint_minutes: float = 5.0

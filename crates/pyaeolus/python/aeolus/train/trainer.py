@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import sys
 import time
@@ -288,8 +289,23 @@ def _checkpoint_network(out: str | None) -> list[int] | None:
 
 def initial_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     """The network and normalisation to start from: `config.init`'s (see `PPOConfig.init`),
-    or fresh ones of `config.hidden`. A policy for another observation length is a
-    `ConfigError` naming `init`."""
+    or fresh ones of `config.hidden`, with the log standard deviation
+    `config.init_log_std` where it is set. A policy for another observation length is a
+    `ConfigError` naming `init`, a log std that is not finite one naming `init_log_std`."""
+    from .._aeolus import ConfigError
+
+    if config.init_log_std is not None and not math.isfinite(config.init_log_std):
+        error = ConfigError(f"init_log_std {config.init_log_std}: allowed a finite number")
+        error.key = "init_log_std"
+        raise error
+    model, rms = _loaded_network(config, obs_size)
+    if config.init_log_std is not None:
+        with torch.no_grad():
+            model.log_std.fill_(config.init_log_std)
+    return model, rms
+
+
+def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     if config.init is None:
         return ActorCritic(obs_size, 2, config.hidden), RunningMeanStd(obs_size)
     from .._aeolus import ConfigError
