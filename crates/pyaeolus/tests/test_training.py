@@ -156,12 +156,15 @@ def test_a_config_files_ppo_table_sets_the_hyperparameters_and_options_win(tmp_p
     assert e.value.key == "ppo.learning_rat"
 
 
-def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_or_sigterm_saves_a_checkpoint_and_exits_130(tmp_path, signame):
     import json
     import signal
     import subprocess
     import sys
     import time
+
+    sig = getattr(signal, signame)
 
     config = tmp_path / "scene.toml"
     config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n')
@@ -185,13 +188,13 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_130(tmp_path):
             time.sleep(0.2)
         time.sleep(4.0)
         assert child.poll() is None, child.stderr.read()
-        child.send_signal(signal.SIGINT)
+        child.send_signal(sig)
         try:
             stdout, stderr = child.communicate(timeout=60)
         except subprocess.TimeoutExpired:
             child.kill()
             _, stderr = child.communicate()
-            raise AssertionError(f"still running 60 s after Ctrl-C; its stderr ends:\n{stderr[-3000:]}") from None
+            raise AssertionError(f"still running 60 s after {signame}; its stderr ends:\n{stderr[-3000:]}") from None
     finally:
         child.kill()
     assert child.returncode == 130, stderr
@@ -358,3 +361,20 @@ def _first_and_second_ctrl_c(DeferredInterrupt):
             for _ in range(1000):  # the handler runs between bytecodes
                 pass
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # SIGTERM (what `kill` and schedulers send) asks for the stop too; after it the
+    # default is back, so that a second one ends the process.
+    inherited = signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        with DeferredInterrupt() as stop:
+            # Taken over (else the signal below would end pytest).
+            assert signal.getsignal(signal.SIGTERM) == stop._handle
+            os.kill(os.getpid(), signal.SIGTERM)
+            for _ in range(1000):
+                pass
+            assert stop.requested
+            assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+            with pytest.raises(KeyboardInterrupt):
+                stop.check()
+        assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    finally:
+        signal.signal(signal.SIGTERM, inherited)

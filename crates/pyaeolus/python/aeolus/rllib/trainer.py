@@ -150,7 +150,8 @@ def train(
             json.dump({"steps": steps_done, "iteration": algo.iteration}, f)
         export(algo, os.path.join(out, "policy.safetensors"), scene, ppo)
 
-    # Ctrl-C stops after the iteration under way (RLlib's own work is not interrupted).
+    # Ctrl-C (or SIGTERM, SIGHUP) stops after the iteration under way (RLlib's own work
+    # is not interrupted).
     stop = DeferredInterrupt()
     try:
         with stop:

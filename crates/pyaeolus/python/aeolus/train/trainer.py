@@ -392,7 +392,8 @@ def train(
     bar = _progress(config.total_steps, steps_done)
     t0 = last_save = time.perf_counter()
     interrupted = False
-    # Ctrl-C stops at the next step or minibatch, not inside TensorBoard's writer.
+    # Ctrl-C (or SIGTERM, SIGHUP) stops at the next step or minibatch, not inside
+    # TensorBoard's writer.
     stop = DeferredInterrupt()
     try:
         with stop:
@@ -422,7 +423,7 @@ def train(
                     _save(out, model, optimiser, rms, steps_done, update, config, scene)
                     last_save = time.perf_counter()
     except KeyboardInterrupt:
-        # Ctrl-C: the updates done so far are kept (the buffer being collected is not).
+        # Stopped: the updates done so far are kept (the buffer being collected is not).
         interrupted = True
         if out:
             _save(out, model, optimiser, rms, steps_done, update, config, scene)
