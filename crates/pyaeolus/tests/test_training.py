@@ -267,9 +267,9 @@ def test_init_log_std_sets_the_spread_and_leaves_the_mean_as_loaded():
     assert torch.equal(fresh.log_std.detach(), torch.full((2,), -1.5))
     # The shipped policy keeps its own spread unless the option is set; its mean is the same.
     shipped, _ = initial_network(PPOConfig(init="builtin:colav"), 296)
-    narrowed, _ = initial_network(PPOConfig(init="builtin:colav", init_log_std=-0.5), 296)
-    assert not torch.allclose(shipped.log_std, narrowed.log_std)
-    assert torch.equal(narrowed.log_std.detach(), torch.full((2,), -0.5))
+    narrowed, _ = initial_network(PPOConfig(init="builtin:colav", init_log_std=-2.0), 296)
+    assert torch.all(shipped.log_std > -1.5)
+    assert torch.equal(narrowed.log_std.detach(), torch.full((2,), -2.0))
     x = torch.randn(5, 296)
     assert torch.equal(shipped.actor(x), narrowed.actor(x))
     with pytest.raises(aeolus.ConfigError, match="finite") as e:

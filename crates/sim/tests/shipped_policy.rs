@@ -22,7 +22,7 @@ fn the_shipped_policy_loads_and_records_how_it_was_trained() {
     assert_eq!(p.observation_length(), p.sensors.layout().len);
     // Trained on the paper's 4 × 4 areas with the encounter waypoints, the COLREG shaping
     // and its clearance term, two traffic vessels an area, and the own-motion observation
-    // (`assets/training/own_motion/multi.toml`).
+    // (`assets/training/own_motion/clearance.toml`, from `multi.toml`'s checkpoint).
     let scene: TrainingSpec = serde_json::from_str(p.scene.as_deref().unwrap()).unwrap();
     assert_eq!((scene.grid, scene.area_size), (4, 500.0));
     assert!(scene.encounters > 0.0 && scene.rewards.colreg.weight > 0.0);
