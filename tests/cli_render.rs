@@ -17,6 +17,21 @@ fn aeolus(args: &[&str]) -> std::process::Output {
         .expect("the aeolus binary runs")
 }
 
+/// `aeolus render SCENARIO FLAGS... --out OUT --quiet`, which must succeed: its JSON
+/// summary.
+fn render(scenario: &str, out: &Path, flags: &[&str]) -> serde_json::Value {
+    let mut args = vec!["render", scenario];
+    args.extend(flags);
+    args.extend(["--out", out.to_str().unwrap(), "--quiet"]);
+    let run = aeolus(&args);
+    assert!(
+        run.status.success(),
+        "{flags:?}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    serde_json::from_slice(&run.stdout).unwrap()
+}
+
 /// Two motorboats meeting head-on on still water, 200 m apart.
 const HEAD_ON: &str = r#"
 seed = 3
@@ -65,29 +80,13 @@ fn rle_pixels(counts: &[serde_json::Value]) -> u64 {
 fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
     let dir = temp("boxes");
     let out = dir.join("frames");
-    let run = aeolus(&[
-        "render",
+    let summary = render(
         &scenario(&dir),
-        "--frames",
-        "3",
-        "--every",
-        "50",
-        "--width",
-        "320",
-        "--height",
-        "240",
-        "--fov",
-        "40",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+        &out,
+        &[
+            "--frames", "3", "--every", "50", "--width", "320", "--height", "240", "--fov", "40",
+        ],
     );
-    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(summary["frames"], 3);
     let coco: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("annotations.json")).unwrap()).unwrap();
@@ -166,25 +165,19 @@ fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
 fn a_chase_camera_labels_the_vessel_it_follows() {
     let dir = temp("chase");
     let out = dir.join("frames");
-    let run = aeolus(&[
-        "render",
+    render(
         &scenario(&dir),
-        "--camera",
-        "chase:ego",
-        "--frames",
-        "1",
-        "--width",
-        "160",
-        "--height",
-        "120",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+        &out,
+        &[
+            "--camera",
+            "chase:ego",
+            "--frames",
+            "1",
+            "--width",
+            "160",
+            "--height",
+            "120",
+        ],
     );
     let coco: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("annotations.json")).unwrap()).unwrap();
@@ -323,25 +316,12 @@ fn first_frame(dir: &Path, name: &str, scenario: &str) -> (Vec<u8>, usize) {
     let path = dir.join(format!("{name}.toml"));
     std::fs::write(&path, scenario).unwrap();
     let out = dir.join(name);
-    let run = aeolus(&[
-        "render",
+    render(
         path.to_str().unwrap(),
-        "--frames",
-        "1",
-        "--width",
-        "320",
-        "--height",
-        "240",
-        "--fov",
-        "40",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+        &out,
+        &[
+            "--frames", "1", "--width", "320", "--height", "240", "--fov", "40",
+        ],
     );
     let decoder = png::Decoder::new(std::io::BufReader::new(
         std::fs::File::open(out.join("frame_00000.png")).unwrap(),
@@ -422,31 +402,13 @@ fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
     let dir = temp("cameras");
     let path = scenario(&dir);
     let render = |out: &Path, cameras: &[&str]| {
-        let mut args = vec![
-            "render",
-            path.as_str(),
-            "--frames",
-            "2",
-            "--every",
-            "100",
-            "--width",
-            "160",
-            "--height",
-            "120",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
+        let mut flags = vec![
+            "--frames", "2", "--every", "100", "--width", "160", "--height", "120",
         ];
         for c in cameras {
-            args.extend(["--camera", c]);
+            flags.extend(["--camera", c]);
         }
-        let run = aeolus(&args);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+        render(&path, out, &flags)
     };
     let alone = dir.join("alone");
     render(&alone, &["ego"]);
@@ -503,5 +465,65 @@ fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
         .collect();
     // The ego heads east, so its box moves right in a camera looking north.
     assert!(ego_box(ids[1])[0] > ego_box(ids[0])[0] + 1.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_scenario_names_its_own_cameras_and_the_command_line_replaces_them() {
+    let dir = temp("scenario-cameras");
+    let listed = dir.join("listed.toml");
+    std::fs::write(
+        &listed,
+        format!("cameras = [\"overview\", \"chase:ego\"]\n{HEAD_ON}"),
+    )
+    .unwrap();
+    let flags = ["--frames", "1", "--width", "160", "--height", "120"];
+    // Without --camera, the scenario's two, as if named on the command line.
+    let from_file = dir.join("from_file");
+    let summary = render(listed.to_str().unwrap(), &from_file, &flags);
+    let folders: Vec<&str> = summary["cameras"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["out"].as_str().unwrap())
+        .collect();
+    let expected: Vec<String> = ["overview", "chase_ego"]
+        .iter()
+        .map(|f| from_file.join(f).display().to_string())
+        .collect();
+    assert_eq!(folders, expected);
+    let from_flags = dir.join("from_flags");
+    let mut named = flags.to_vec();
+    named.extend(["--camera", "overview", "--camera", "chase:ego"]);
+    render(&scenario(&dir), &from_flags, &named);
+    for folder in ["overview", "chase_ego"] {
+        let frame = |root: &Path| std::fs::read(root.join(folder).join("frame_00000.png")).unwrap();
+        assert_eq!(frame(&from_file), frame(&from_flags), "{folder}");
+    }
+    // --camera replaces them: one camera, into --out itself.
+    let replaced = dir.join("replaced");
+    let mut one = flags.to_vec();
+    one.extend(["--camera", "ego"]);
+    let summary = render(listed.to_str().unwrap(), &replaced, &one);
+    assert_eq!(summary["cameras"].as_array().unwrap().len(), 1);
+    assert!(replaced.join("frame_00000.png").exists());
+    // A bad entry is named by its index, even where --camera replaces the list.
+    for (cameras, message) in [
+        ("[\"ego\", \"nobody\"]", "cameras[1]"),
+        ("[\"overview\", \"overview\"]", "list each camera once"),
+    ] {
+        let bad = dir.join("bad.toml");
+        std::fs::write(&bad, format!("cameras = {cameras}\n{HEAD_ON}")).unwrap();
+        let out = dir.join("bad");
+        for extra in [&[][..], &["--camera", "ego"][..]] {
+            let mut args = vec!["render", bad.to_str().unwrap(), "--quiet"];
+            args.extend(["--out", out.to_str().unwrap()]);
+            args.extend(extra);
+            let run = aeolus(&args);
+            assert_eq!(run.status.code(), Some(2), "{cameras} {extra:?}");
+            let stderr = String::from_utf8_lossy(&run.stderr);
+            assert!(stderr.contains(message), "{cameras}: {stderr}");
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

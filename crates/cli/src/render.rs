@@ -28,7 +28,8 @@ pub struct RenderArgs {
     /// looking north 45° down from as near as keeps them all in the image
     /// (`overview:HEADING_DEG,TILT_DEG` to look another way); `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`
     /// for a still one (m in the world frame; heading counterclockwise from east, tilt
-    /// below the horizontal). [default: the first vessel's forward camera]
+    /// below the horizontal). [default: the scenario's `cameras`, or where it lists none
+    /// the first vessel's forward camera]
     #[arg(long, value_name = "NAME")]
     camera: Vec<String>,
     /// Frames to render (fewer when the scenario ends first).
@@ -149,19 +150,21 @@ pub fn run(args: RenderArgs) -> CliResult {
             .as_ref()
             .map_or("the default scenario".into(), |p| p.display().to_string())
     );
+    // The cameras named on the command line, or else the scenario's own (`cameras`).
+    let chosen = if args.camera.is_empty() {
+        &spec.cameras
+    } else {
+        &args.camera
+    };
     // One camera writes into --out itself, as it always has; several, a folder each.
-    let mut outputs: Vec<CameraOutput> = if args.camera.len() <= 1 {
+    let mut outputs: Vec<CameraOutput> = if chosen.len() <= 1 {
         vec![CameraOutput {
-            name: args
-                .camera
-                .first()
-                .cloned()
-                .unwrap_or_else(|| "default".into()),
+            name: chosen.first().cloned().unwrap_or_else(|| "default".into()),
             dir: args.out.clone(),
             coco: CocoDataset::new(title.clone()),
         }]
     } else {
-        args.camera
+        chosen
             .iter()
             .map(|c| CameraOutput {
                 name: c.clone(),
@@ -172,8 +175,13 @@ pub fn run(args: RenderArgs) -> CliResult {
     };
     for (i, o) in outputs.iter().enumerate() {
         if let Some(other) = outputs[..i].iter().find(|p| p.dir == o.dir) {
+            let (camera, once) = if args.camera.is_empty() {
+                (format!("`cameras[{i}]` of the scenario"), "list")
+            } else {
+                ("--camera".to_owned(), "name")
+            };
             return Err(CliError::Usage(format!(
-                "invalid --camera `{}`: it would write into the folder of `{}`; name each camera once",
+                "invalid {camera}: `{}` would write into the folder of `{}`; {once} each camera once",
                 o.name, other.name
             )));
         }
@@ -193,7 +201,7 @@ pub fn run(args: RenderArgs) -> CliResult {
     };
     let started = Instant::now();
     let mut write_error = None;
-    let cameras: Vec<&str> = args.camera.iter().map(String::as_str).collect();
+    let cameras: Vec<&str> = chosen.iter().map(String::as_str).collect();
     let options = FramesOptions {
         cameras: &cameras,
         spec: camera_spec,

@@ -609,9 +609,10 @@ enum CameraChoice {
 /// The frames of a scenario's cameras (`aeolus render`'s, in memory): `scenario` a TOML
 /// file (None: the embedded default); `camera` a camera as `aeolus render --camera` names
 /// it (a vessel's name, `chase:NAME`, `overview[:HEADING_DEG,TILT_DEG]`,
-/// `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`; None: the first vessel's forward camera) or a list of
-/// them; a frame at t = 0 and every `every` physics steps, `frames` of them at most. One
-/// camera: a list of frames; a list: a dict of them by camera, drawn in one run.
+/// `fixed:X,Y,Z,HEADING_DEG,TILT_DEG`; None: the scenario's `cameras`, as a list, or where it
+/// lists none the first vessel's forward camera) or a list of them; a frame at t = 0 and
+/// every `every` physics steps, `frames` of them at most. One camera: a list of frames; a
+/// list: a dict of them by camera, drawn in one run.
 #[pyfunction]
 #[pyo3(signature = (scenario = None, camera = None, frames = 1, every = 50, width = 640, height = 480, fov_deg = 90.0))]
 #[allow(clippy::too_many_arguments)]
@@ -648,17 +649,22 @@ fn render_scenario<'py>(
             (c, true)
         }
     };
-    let cameras: Vec<&str> = names.iter().map(String::as_str).collect();
-    let count = cameras.len().max(1);
     let run = || -> Result<_, SimError> {
         let (scenario_spec, base) =
             aeolus_sim::scenario_file::scenario_or_default(scenario.map(Path::new))?;
+        // None: the scenario's own cameras where it lists any, as a list of them.
+        let (names, several) = if names.is_empty() && !scenario_spec.cameras.is_empty() {
+            (scenario_spec.cameras.clone(), true)
+        } else {
+            (names, several)
+        };
+        let cameras: Vec<&str> = names.iter().map(String::as_str).collect();
         let vessels: Vec<String> = scenario_spec
             .vessels
             .iter()
             .map(|v| v.name.clone())
             .collect();
-        let mut shots: Vec<Vec<_>> = (0..count).map(|_| Vec::new()).collect();
+        let mut shots: Vec<Vec<_>> = (0..cameras.len().max(1)).map(|_| Vec::new()).collect();
         let options = aeolus_sim::frames::FramesOptions {
             cameras: &cameras,
             spec,
@@ -670,9 +676,9 @@ fn render_scenario<'py>(
             shots[c].push(shot);
             Ok(())
         })?;
-        Ok((vessels, shots))
+        Ok((names, several, vessels, shots))
     };
-    let (vessels, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
+    let (names, several, vessels, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
     let lists = shots
         .iter()
         .map(|frames| {

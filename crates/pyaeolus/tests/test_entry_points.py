@@ -131,6 +131,28 @@ def test_several_cameras_of_one_run_come_as_a_dict_and_match_their_runs_alone():
         aeolus.render(head_on, camera=[])
 
 
+def test_a_scenarios_own_cameras_are_drawn_when_none_is_named(tmp_path):
+    import pathlib
+
+    head_on = pathlib.Path(__file__).resolve().parents[3] / "assets" / "scenarios" / "head_on.toml"
+    listed = tmp_path / "listed.toml"
+    text = head_on.read_text()  # built-in vessels only: it reads the same from any folder
+    listed.write_text('cameras = ["overview", "chase:ego"]\n' + text)
+    size = dict(frames=1, width=160, height=120)
+    shots = aeolus.render(str(listed), **size)
+    assert isinstance(shots, dict) and list(shots) == ["overview", "chase:ego"]
+    named = aeolus.render(str(head_on), camera=["overview", "chase:ego"], **size)
+    for camera in shots:
+        assert np.array_equal(shots[camera][0][0], named[camera][0][0])
+    # A camera named replaces them.
+    (rgb, _), = aeolus.render(str(listed), camera="ego", **size)
+    assert rgb.shape == (120, 160, 3)
+    listed.write_text('cameras = ["ego", "nobody"]\n' + text)
+    with pytest.raises(aeolus.ConfigError, match="no such vessel") as error:
+        aeolus.render(str(listed))
+    assert error.value.key == "cameras[1]"
+
+
 def test_the_parallel_env_and_vec_env_render_the_whole_scene():
     vec = aeolus.VecEnv(grid=2, agents_per_area=1, render_mode="rgb_array")
     vec.reset(seed=0)

@@ -529,7 +529,8 @@ pub struct FramesRun {
 #[derive(Clone, Copy, Debug)]
 pub struct FramesOptions<'a> {
     /// The cameras, as [`WorldCamera::named`] reads them, all drawn at each frame's
-    /// instant (none: the first vessel's forward camera).
+    /// instant (none: the scenario's `cameras`, or where it lists none the first vessel's
+    /// forward camera).
     pub cameras: &'a [&'a str],
     /// Their intrinsics.
     pub spec: CameraSpec,
@@ -541,8 +542,37 @@ pub struct FramesOptions<'a> {
     pub stop: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
+/// The cameras the scenario `spec` lists (its `cameras`), in `world`; an error names the
+/// entry (`cameras[i]`): one that is not a camera, or one listed twice (its frames would
+/// go where the first's do).
+pub fn scenario_cameras(
+    spec: &crate::world::ScenarioSpec,
+    world: &World,
+    camera_spec: CameraSpec,
+) -> Result<Vec<WorldCamera>, SimError> {
+    spec.cameras
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            if spec.cameras[..i].contains(c) {
+                return Err(SimError::invalid(
+                    format!("cameras[{i}]"),
+                    format!("`{c}` is listed twice; list each camera once"),
+                ));
+            }
+            WorldCamera::named(world, Some(c), camera_spec).map_err(|e| match e {
+                SimError::Invalid { message, .. } => {
+                    SimError::invalid(format!("cameras[{i}]"), message)
+                }
+                other => other,
+            })
+        })
+        .collect()
+}
+
 /// Runs the scenario `spec` (files relative to `base`) and hands `on_frame` the world, the
-/// camera's index in `options.cameras` and its frame, for every camera at t = 0 and every
+/// camera's index in `options.cameras` (or, where that is empty, in the scenario's
+/// `cameras`) and its frame, for every camera at t = 0 and every
 /// `every` physics steps after. Returns the frame maker too, for its adapter and timings.
 pub fn scenario_frames(
     spec: &crate::world::ScenarioSpec,
@@ -565,13 +595,18 @@ pub fn scenario_frames(
     let model = WorldModel::compile(spec, base)?;
     let mut world = World::new(model.clone(), spec.seed)?;
     let mut pilots = Pilots::new(&model);
-    let cameras: Vec<WorldCamera> = if cameras.is_empty() {
-        vec![WorldCamera::named(&world, None, camera_spec)?]
-    } else {
+    // The scenario's own cameras are checked whether or not `cameras` replaces them: a bad
+    // entry in a file is an error wherever the file is used to render.
+    let listed = scenario_cameras(spec, &world, camera_spec)?;
+    let cameras: Vec<WorldCamera> = if !cameras.is_empty() {
         cameras
             .iter()
             .map(|&c| WorldCamera::named(&world, Some(c), camera_spec))
             .collect::<Result<_, _>>()?
+    } else if !listed.is_empty() {
+        listed
+    } else {
+        vec![WorldCamera::named(&world, None, camera_spec)?]
     };
     let mut maker = FrameMaker::new(&model, &camera_spec)?;
     let total_steps = (spec.duration / spec.dt).round() as u64;

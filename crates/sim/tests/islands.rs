@@ -87,6 +87,7 @@ fn a_vessel_driven_ashore_collides_and_does_not_tunnel() {
         collision_tolerance: aeolus_sim::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
         regions: Vec::new(),
         ccd: None,
+        cameras: Vec::new(),
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),
@@ -148,6 +149,7 @@ fn waypoints_on_land_are_rejected() {
         collision_tolerance: aeolus_sim::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
         regions: Vec::new(),
         ccd: None,
+        cameras: Vec::new(),
         vessels: vec![VesselEntry {
             name: "ego".into(),
             vessel: "motorboat".into(),

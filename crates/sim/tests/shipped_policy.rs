@@ -21,12 +21,14 @@ fn the_shipped_policy_loads_and_records_how_it_was_trained() {
     assert_eq!(p.layout_version, LAYOUT_VERSION);
     assert_eq!(p.observation_length(), p.sensors.layout().len);
     // Trained on the paper's 4 × 4 areas with the encounter waypoints, the COLREG shaping
-    // and its clearance term, two traffic vessels an area, and the own-motion observation
-    // (`assets/training/own_motion/clearance.toml`, from `multi.toml`'s checkpoint).
+    // with its clearance and apparent-action terms, two traffic vessels an area, and the
+    // own-motion observation (`assets/training/own_motion/apparent.toml`, from
+    // `clearance.toml`'s checkpoint).
     let scene: TrainingSpec = serde_json::from_str(p.scene.as_deref().unwrap()).unwrap();
     assert_eq!((scene.grid, scene.area_size), (4, 500.0));
     assert!(scene.encounters > 0.0 && scene.rewards.colreg.weight > 0.0);
     assert!(scene.rewards.colreg.clearance_weight > 0.0 && scene.agents_per_area == 4);
+    assert!(scene.rewards.colreg.apparent_weight > 0.0);
     assert!(scene.observation.own_motion && scene.observation.track_range);
     assert!(p.ppo.as_deref().unwrap().contains("learning_rate"));
 }
@@ -57,10 +59,10 @@ fn the_shipped_policy_keeps_clear_in_the_papers_three_encounters() {
         );
         assert!(case.reached, "{}: waypoint not reached", case.case);
     }
-    // Overtaking and head-on by the rules (an alteration to starboard, port to port).
+    // All three by the rules: overtaking and head-on with an alteration to starboard, port
+    // to port; the crossing with an early, readily apparent one, astern of the stand-on
+    // vessel (the sixth stage's apparent-action term).
     for case in &report.cases {
-        if case.case != "rule15-crossing-give-way" {
-            assert!(case.colreg_passed, "{}: {:?}", case.case, case.encounters);
-        }
+        assert!(case.colreg_passed, "{}: {:?}", case.case, case.encounters);
     }
 }

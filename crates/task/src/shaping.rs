@@ -24,6 +24,17 @@
 //!   course costs as long as the course is held (a yaw-rate penalty would not).
 //! - Overtaking (rule 13: keep clear, either side) and safe passings get no situation
 //!   term: the paper's distance penalties already cover them.
+//! - **Apparent action** (rule 16: "early and substantial action"; rule 8(b): "large
+//!   enough to be readily apparent"), give-way only: +min(Δψ_stb/Δψ_ref, 1) for the turn
+//!   to starboard since the encounter began, paid every step it is held, weighted by its
+//!   own w_app (off by default), for each give-way encounter under way. The line-of-sight term above is satisfied by the least
+//!   alteration that opens the passing, and measured, the fifth stage's policy passed
+//!   astern of stand-on vessels at a median 33 m with alterations too small for the
+//!   benchmark's 30° (verdict "no early, readily apparent action", issue 17); paid per step
+//!   while held, a turn begun earlier earns more, which is rule 16's "early". Starboard
+//!   only: the rules' usual give-way alteration (14(a), 15 and 16 astern), and the one
+//!   the benchmark's head-on verdict asks for. A speed reduction, which the benchmark also
+//!   accepts, is not paid: the navigation reward's speed terms would fight it.
 //! - **Clearance** (rule 8(d): pass at a safe distance), for every tracked target whatever
 //!   the situation: −(1 − d/d_safe) inside the safe distance d_safe, weighted by its own
 //!   w_clear (off by default). The paper's distance penalty r_d (eq. 62) falls off with the
@@ -70,6 +81,9 @@ pub struct ColregShaping {
     /// Safe distance d_safe of the clearance term, between centres, m. Default 30, the
     /// benchmark's safe distance (`aeolus_colreg::ScoreParams::safe_distance`).
     pub safe_distance: f64,
+    /// Weight w_app of the apparent-action term per physics step (give-way: the turn to
+    /// starboard since the encounter began over `course_deg`, at most 1). Default 0: off.
+    pub apparent_weight: f64,
 }
 
 impl Default for ColregShaping {
@@ -84,6 +98,7 @@ impl Default for ColregShaping {
             min_target_speed: 0.5,
             clearance_weight: 0.0,
             safe_distance: 30.0,
+            apparent_weight: 0.0,
         }
     }
 }
@@ -112,7 +127,8 @@ impl ColregShaping {
             100.0,
             "",
         )?;
-        check(key("safe_distance"), self.safe_distance, 0.1, 1e4, " m")
+        check(key("safe_distance"), self.safe_distance, 0.1, 1e4, " m")?;
+        check(key("apparent_weight"), self.apparent_weight, 0.0, 100.0, "")
     }
 }
 
@@ -234,9 +250,25 @@ pub fn clearance_term(track: &Track, params: &ColregShaping) -> f64 {
     -(1.0 - track.distance / params.safe_distance).max(0.0)
 }
 
+/// The apparent-action term of the encounter `memory`, in [0, 1]: give-way (head-on,
+/// crossing with the target to starboard), the own vessel's turn to starboard since the
+/// encounter began over Δψ_ref (`course_deg`), at most 1; a turn to port, or any other
+/// situation, 0 (the line-of-sight term already charges a port turn head-on).
+pub fn apparent_term(own: &OwnMotion, memory: &EncounterMemory, params: &ColregShaping) -> f64 {
+    match memory.situation {
+        Situation::HeadOn | Situation::CrossingGiveWay => {
+            // Headings are anticlockwise: a turn to starboard lowers them.
+            let starboard = -wrap(own.heading - memory.heading).to_degrees();
+            (starboard / params.course_deg).clamp(0.0, 1.0)
+        }
+        _ => 0.0,
+    }
+}
+
 /// r_C = w_C · Σ over the `encounters` under way (see [`update_situations`]) of their
-/// terms + w_clear · Σ over the tracks of their clearance terms; 0 with both weights 0,
-/// the paper's reward.
+/// terms + w_app · Σ over them of their apparent-action terms + w_clear · Σ over the
+/// tracks of their clearance terms; 0 with every weight 0, the paper's reward. An
+/// encounter whose target is no longer tracked gets no term.
 pub fn colreg_shaping(
     own: &OwnMotion,
     tracks: &[Track],
@@ -253,6 +285,19 @@ pub fn colreg_shaping(
             })
             .sum();
         r_c += params.weight * sum;
+    }
+    if params.apparent_weight != 0.0 {
+        // A sum, as the other terms: the alteration is owed to each vessel given way to.
+        // (Measured, the largest term instead taught the sixth stage no 30° alteration in
+        // a crossing, 0 % passed on `paper` against 100 %; the sum's cost is a wider turn
+        // among several targets, into the island beside the route in 8 of `random
+        // --islands`' 200 cases against 3: issue 17.)
+        let sum: f64 = encounters
+            .iter()
+            .filter(|e| tracks.iter().any(|t| t.target == e.target))
+            .map(|e| apparent_term(own, e, params))
+            .sum();
+        r_c += params.apparent_weight * sum;
     }
     if params.clearance_weight != 0.0 {
         let sum: f64 = tracks.iter().map(|t| clearance_term(t, params)).sum();

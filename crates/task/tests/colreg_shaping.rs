@@ -6,8 +6,8 @@ use std::f64::consts::FRAC_PI_2;
 use aeolus_colreg::Situation;
 use aeolus_sensors::Track;
 use aeolus_task::{
-    ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, classify_track,
-    clearance_term, colreg_shaping, shaping_term, step_reward, update_situations,
+    ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, apparent_term,
+    classify_track, clearance_term, colreg_shaping, shaping_term, step_reward, update_situations,
 };
 use glam::DVec2;
 
@@ -258,6 +258,73 @@ fn the_clearance_term_charges_every_target_inside_the_safe_distance_linearly() {
 }
 
 #[test]
+fn the_give_way_vessel_is_paid_for_a_held_turn_to_starboard_up_to_the_apparent_angle() {
+    let p = ColregShaping {
+        apparent_weight: 0.3,
+        course_deg: 30.0,
+        ..ColregShaping::default()
+    };
+    let deg = f64::to_radians;
+    // Begun heading north: 15° to starboard is half the apparent angle, 45° all of it
+    // (capped), and a turn to port or no turn earns nothing.
+    for situation in [Situation::HeadOn, Situation::CrossingGiveWay] {
+        let m = memory(situation);
+        let turned = |by_deg: f64| apparent_term(&own(FRAC_PI_2 - deg(by_deg), 5.0), &m, &p);
+        assert!((turned(15.0) - 0.5).abs() < 1e-12, "{situation:?}");
+        assert!((turned(45.0) - 1.0).abs() < 1e-12, "{situation:?}");
+        assert_eq!(turned(0.0), 0.0);
+        assert_eq!(turned(-20.0), 0.0);
+    }
+    // The duty is the give-way vessel's: standing on, overtaking or being overtaken, none.
+    for situation in [
+        Situation::CrossingStandOn,
+        Situation::Overtaking,
+        Situation::Overtaken,
+    ] {
+        let turned = own(FRAC_PI_2 - deg(30.0), 5.0);
+        assert_eq!(apparent_term(&turned, &memory(situation), &p), 0.0);
+    }
+    // Across the ±180° cut: begun on −170°, now on 175°, is 15° to starboard.
+    let west = EncounterMemory {
+        heading: deg(-170.0),
+        ..memory(Situation::CrossingGiveWay)
+    };
+    assert!((apparent_term(&own(deg(175.0), 5.0), &west, &p) - 0.5).abs() < 1e-12);
+    // In r_C: w_app times the term while the target is tracked, nothing once it is not,
+    // and off by default.
+    let turned = own(FRAC_PI_2 - deg(15.0), 5.0);
+    let stand_on_vessel = track(&turned, DVec2::new(150.0, 150.0), DVec2::new(-5.0, 0.0));
+    let encounter = [memory(Situation::CrossingGiveWay)];
+    let r_c = colreg_shaping(&turned, &[stand_on_vessel], &encounter, &p);
+    assert!((r_c - 0.3 * 0.5).abs() < 1e-12);
+    assert_eq!(colreg_shaping(&turned, &[], &encounter, &p), 0.0);
+    // Two give-way encounters begun on different headings: the sum of their terms (begun
+    // 10° further to port, this turn is 25° from the second's heading: 5/6).
+    let second = EncounterMemory {
+        target: 8,
+        heading: FRAC_PI_2 + deg(10.0),
+        ..memory(Situation::HeadOn)
+    };
+    let head_on_vessel = Track {
+        target: 8,
+        ..track(&turned, DVec2::new(0.0, 300.0), DVec2::new(0.0, -5.0))
+    };
+    assert!((apparent_term(&turned, &second, &p) - 25.0 / 30.0).abs() < 1e-12);
+    let r_c = colreg_shaping(
+        &turned,
+        &[stand_on_vessel, head_on_vessel],
+        &[encounter[0], second],
+        &p,
+    );
+    assert!((r_c - 0.3 * (0.5 + 25.0 / 30.0)).abs() < 1e-12);
+    let off = ColregShaping::default();
+    assert_eq!(
+        colreg_shaping(&turned, &[stand_on_vessel], &encounter, &off),
+        0.0
+    );
+}
+
+#[test]
 fn bad_shaping_constants_name_their_key() {
     let mut params = RewardParams::default();
     params.colreg.weight = -1.0;
@@ -275,4 +342,10 @@ fn bad_shaping_constants_name_their_key() {
     };
     let e = params.validate("rewards").unwrap_err();
     assert_eq!(e.key, "rewards.colreg.safe_distance");
+    params.colreg = ColregShaping {
+        apparent_weight: f64::NAN,
+        ..ColregShaping::default()
+    };
+    let e = params.validate("rewards").unwrap_err();
+    assert_eq!(e.key, "rewards.colreg.apparent_weight");
 }

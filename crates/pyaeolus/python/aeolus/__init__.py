@@ -58,9 +58,10 @@ def render(
     `scenario` is a TOML file (None: the embedded default); `camera` a camera as
     `aeolus render --camera` names it: a vessel's name for its forward camera, `chase:NAME`
     for one following it, `overview` (or `overview:HEADING_DEG,TILT_DEG`) for one over all
-    the vessels, `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` for a still one (None: the first
-    vessel's forward camera). A list of cameras draws them all in one run and returns a
-    dict of frame lists by camera. Each label is a dict: `vessel` (index), `name`, `bbox`
+    the vessels, `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` for a still one. A list of cameras
+    draws them all in one run and returns a dict of frame lists by camera. None: the
+    scenario's own `cameras`, as such a list, where it lists any; otherwise the first
+    vessel's forward camera. Each label is a dict: `vessel` (index), `name`, `bbox`
     [x, y, width, height] in pixels, `truncated`, `visible_pixels`, `distance_m`,
     `contrast`."""
     from ._aeolus import render_scenario

@@ -127,7 +127,20 @@ def evaluate_json(suite: str, own: str = "autopilot", repeat: int = 1, seed: int
 @overload
 def render_scenario(
     scenario: str | None = None,
-    camera: str | None = None,
+    camera: None = None,
+    frames: int = 1,
+    every: int = 50,
+    width: int = 640,
+    height: int = 480,
+    fov_deg: float = 90.0,
+) -> (
+    list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]
+    | dict[str, list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]]
+): ...
+@overload
+def render_scenario(
+    scenario: str | None,
+    camera: str,
     frames: int = 1,
     every: int = 50,
     width: int = 640,
@@ -145,7 +158,8 @@ def render_scenario(
     fov_deg: float = 90.0,
 ) -> dict[str, list[tuple[npt.NDArray[np.uint8], list[dict[str, Any]]]]]:
     """A scenario's camera frames and their labels, a frame every `every` physics steps;
-    with a list of cameras, a dict of them by camera."""
+    with a list of cameras, a dict of them by camera; with None, the scenario's `cameras`
+    as such a list where it has any."""
 
 def set_threads(threads: int) -> None:
     """Worker threads (0: one per core); each process, a forked one included, has its own pool."""

@@ -297,6 +297,7 @@ impl SuiteSpec {
             collision_tolerance: crate::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
             regions: Vec::new(),
             ccd: None,
+            cameras: Vec::new(),
             vessels,
         }
     }

@@ -242,6 +242,7 @@ fn scenario_of(spec: &TrainingSpec) -> ScenarioSpec {
         weather: spec.weather,
         collision_tolerance: spec.collision_tolerance,
         ccd: None,
+        cameras: Vec::new(),
         // The walled areas cannot reach each other: each is a rapier world of its own, all
         // stepped in parallel.
         regions: (0..areas)

@@ -124,6 +124,13 @@ pub struct ScenarioSpec {
     /// otherwise (off for every built-in vessel at the default Δt = 0.02 s).
     #[serde(default)]
     pub ccd: Option<bool>,
+    /// The cameras `aeolus render` and `aeolus.render` draw when none is named, each as
+    /// `--camera` takes it: a vessel's name (its forward camera), `chase:NAME`,
+    /// `overview[:HEADING_DEG,TILT_DEG]` or `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` (see
+    /// `aeolus_sim::frames::WorldCamera::named`). Default none: the first vessel's forward
+    /// camera. Checked when the scenario is rendered.
+    #[serde(default)]
+    pub cameras: Vec<String>,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
 }
@@ -150,6 +157,7 @@ impl ScenarioSpec {
             collision_tolerance: default_collision_tolerance(),
             regions: Vec::new(),
             ccd: None,
+            cameras: Vec::new(),
             vessels: vec![VesselEntry {
                 name: vessel.to_owned(),
                 vessel: vessel.into(),
