@@ -66,6 +66,16 @@ fn temp(name: &str) -> std::path::PathBuf {
     dir
 }
 
+/// The output folder of each camera in `aeolus render`'s summary, in order.
+fn camera_folders(summary: &serde_json::Value) -> Vec<String> {
+    summary["cameras"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["out"].as_str().unwrap().to_owned())
+        .collect()
+}
+
 /// Decodes COCO's uncompressed RLE: the number of pixels set.
 fn rle_pixels(counts: &[serde_json::Value]) -> u64 {
     counts
@@ -416,12 +426,7 @@ fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
     // A still camera 150 m south of the meeting point, 40 m up, looking north 15° down.
     let fixed = "fixed:0,-150,40,90,15";
     let summary = render(&all, &["ego", "overview", fixed]);
-    let folders: Vec<&str> = summary["cameras"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["out"].as_str().unwrap())
-        .collect();
+    let folders = camera_folders(&summary);
     let expected: Vec<String> = ["ego", "overview", "fixed_0_-150_40_90_15"]
         .iter()
         .map(|f| all.join(f).display().to_string())
@@ -481,12 +486,7 @@ fn a_scenario_names_its_own_cameras_and_the_command_line_replaces_them() {
     // Without --camera, the scenario's two, as if named on the command line.
     let from_file = dir.join("from_file");
     let summary = render(listed.to_str().unwrap(), &from_file, &flags);
-    let folders: Vec<&str> = summary["cameras"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["out"].as_str().unwrap())
-        .collect();
+    let folders = camera_folders(&summary);
     let expected: Vec<String> = ["overview", "chase_ego"]
         .iter()
         .map(|f| from_file.join(f).display().to_string())
