@@ -27,8 +27,9 @@
 //! - **Apparent action** (rule 16: "early and substantial action"; rule 8(b): "large
 //!   enough to be readily apparent"), give-way only: +min(Δψ_stb/Δψ_ref, 1) for the turn
 //!   to starboard since the encounter began, paid every step it is held, weighted by its
-//!   own w_app (off by default), for each give-way encounter under way. The line-of-sight term above is satisfied by the least
-//!   alteration that opens the passing, and measured, the fifth stage's policy passed
+//!   own w_app (off by default), for each give-way encounter under way. The
+//!   line-of-sight term above is satisfied by the least alteration that opens the
+//!   passing, and measured, the fifth stage's policy passed
 //!   astern of stand-on vessels at a median 33 m with alterations too small for the
 //!   benchmark's 30° (verdict "no early, readily apparent action", issue 17); paid per step
 //!   while held, a turn begun earlier earns more, which is rule 16's "early". Starboard
@@ -276,28 +277,26 @@ pub fn colreg_shaping(
     params: &ColregShaping,
 ) -> f64 {
     let mut r_c = 0.0;
-    if params.weight != 0.0 {
-        let sum: f64 = encounters
-            .iter()
-            .filter_map(|e| {
-                let t = tracks.iter().find(|t| t.target == e.target)?;
-                Some(shaping_term(own, t, e, params))
-            })
-            .sum();
-        r_c += params.weight * sum;
-    }
-    if params.apparent_weight != 0.0 {
-        // A sum, as the other terms: the alteration is owed to each vessel given way to.
-        // (Measured, the largest term instead taught the sixth stage no 30° alteration in
-        // a crossing, 0 % passed on `paper` against 100 %; the sum's cost is a wider turn
-        // among several targets, into the island beside the route in 8 of `random
-        // --islands`' 200 cases against 3: issue 17.)
-        let sum: f64 = encounters
-            .iter()
-            .filter(|e| tracks.iter().any(|t| t.target == e.target))
-            .map(|e| apparent_term(own, e, params))
-            .sum();
-        r_c += params.apparent_weight * sum;
+    if params.weight != 0.0 || params.apparent_weight != 0.0 {
+        // One pass over the encounters whose targets are tracked, both sums at once.
+        // The apparent term is a sum, as the others: the alteration is owed to each vessel
+        // given way to. (Measured, the largest term instead taught the sixth stage no 30°
+        // alteration in a crossing, 0 % passed on `paper` against 100 %; the sum's cost is
+        // a wider turn among several targets, into the island beside the route in 8 of
+        // `random --islands`' 200 cases against 3: issue 17.)
+        let (mut situation, mut apparent) = (0.0, 0.0);
+        for e in encounters {
+            if let Some(t) = tracks.iter().find(|t| t.target == e.target) {
+                situation += shaping_term(own, t, e, params);
+                apparent += apparent_term(own, e, params);
+            }
+        }
+        if params.weight != 0.0 {
+            r_c += params.weight * situation;
+        }
+        if params.apparent_weight != 0.0 {
+            r_c += params.apparent_weight * apparent;
+        }
     }
     if params.clearance_weight != 0.0 {
         let sum: f64 = tracks.iter().map(|t| clearance_term(t, params)).sum();
