@@ -527,3 +527,69 @@ fn a_scenario_names_its_own_cameras_and_the_command_line_replaces_them() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The size of a PNG file, pixels.
+fn png_size(file: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(file).unwrap()));
+    let info = decoder.read_info().unwrap().info().clone();
+    (info.width, info.height)
+}
+
+#[test]
+fn a_scenarios_camera_may_have_its_own_size_and_field_of_view() {
+    let dir = temp("scenario-camera-sizes");
+    let listed = dir.join("sized.toml");
+    std::fs::write(
+        &listed,
+        format!(
+            "cameras = [{{ camera = \"overview\", width = 96, height = 64, fov_deg = 50.0 }}, \"chase:ego\"]\n{HEAD_ON}"
+        ),
+    )
+    .unwrap();
+    let flags = ["--frames", "1", "--width", "160", "--height", "120"];
+    let out = dir.join("sized");
+    let summary = render(listed.to_str().unwrap(), &out, &flags);
+    let sizes: Vec<(u64, u64)> = summary["cameras"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c["width"].as_u64().unwrap(), c["height"].as_u64().unwrap()))
+        .collect();
+    assert_eq!(sizes, [(96, 64), (160, 120)]);
+    assert_eq!(png_size(&out.join("overview/frame_00000.png")), (96, 64));
+    assert_eq!(png_size(&out.join("chase_ego/frame_00000.png")), (160, 120));
+    // The same pixels as that camera drawn alone with those intrinsics on the command
+    // line: its own rasteriser, nothing shared with the other camera's.
+    let alone = dir.join("alone");
+    render(
+        &scenario(&dir),
+        &alone,
+        &[
+            "--frames", "1", "--width", "96", "--height", "64", "--fov", "50", "--camera",
+            "overview",
+        ],
+    );
+    assert_eq!(
+        std::fs::read(out.join("overview/frame_00000.png")).unwrap(),
+        std::fs::read(alone.join("frame_00000.png")).unwrap()
+    );
+    // Intrinsics out of range are named by the entry.
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        format!("cameras = [\"ego\", {{ camera = \"overview\", width = 4 }}]\n{HEAD_ON}"),
+    )
+    .unwrap();
+    let bad_out = dir.join("bad");
+    let run = aeolus(&[
+        "render",
+        bad.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        bad_out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("cameras[1].width"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

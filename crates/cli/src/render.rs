@@ -74,6 +74,7 @@ struct RenderSummary {
     out: String,
     cameras: Vec<CameraSummary>,
     adapter: String,
+    /// `--width` and `--height`: the size of every camera that has none of its own.
     width: u32,
     height: u32,
     /// Mean wall time of a frame's render and readback, ms (PNG encoding apart).
@@ -87,6 +88,9 @@ struct RenderSummary {
 #[derive(Debug, Serialize)]
 struct CameraSummary {
     camera: String,
+    /// Its images' size, pixels (a scenario's camera may have its own); 0 before a frame.
+    width: u32,
+    height: u32,
     out: String,
     annotations: String,
     labels: usize,
@@ -151,15 +155,11 @@ pub fn run(args: RenderArgs) -> CliResult {
             .map_or("the default scenario".into(), |p| p.display().to_string())
     );
     // The cameras named on the command line, or else the scenario's own (`cameras`).
-    let chosen = if args.camera.is_empty() {
-        &spec.cameras
-    } else {
-        &args.camera
-    };
+    let chosen = aeolus_sim::frames::chosen_cameras(&args.camera, &spec);
     // One camera writes into --out itself, as it always has; several, a folder each.
     let mut outputs: Vec<CameraOutput> = if chosen.len() <= 1 {
         vec![CameraOutput {
-            name: chosen.first().cloned().unwrap_or_else(|| "default".into()),
+            name: chosen.first().map_or("default", |c| c).to_owned(),
             dir: args.out.clone(),
             coco: CocoDataset::new(title.clone()),
         }]
@@ -167,7 +167,7 @@ pub fn run(args: RenderArgs) -> CliResult {
         chosen
             .iter()
             .map(|c| CameraOutput {
-                name: c.clone(),
+                name: (*c).to_owned(),
                 dir: args.out.join(folder_name(c)),
                 coco: CocoDataset::new(format!("{title}, camera {c}")),
             })
@@ -201,15 +201,16 @@ pub fn run(args: RenderArgs) -> CliResult {
     };
     let started = Instant::now();
     let mut write_error = None;
-    let cameras: Vec<&str> = chosen.iter().map(String::as_str).collect();
+    // The cameras named, or none: then the scenario's own, each with its intrinsics.
+    let named: Vec<&str> = args.camera.iter().map(String::as_str).collect();
     let options = FramesOptions {
-        cameras: &cameras,
+        cameras: &named,
         spec: camera_spec,
         frames,
         every: args.every,
         stop: Some(crate::interrupt::stop_flag()),
     };
-    let (run, maker) = scenario_frames(&spec, &base, &options, |world, camera, shot| {
+    let (run, makers) = scenario_frames(&spec, &base, &options, |world, camera, shot| {
         let output = &mut outputs[camera];
         let coco = &mut output.coco;
         let name = format!("frame_{:05}.png", coco.images.len());
@@ -263,8 +264,11 @@ pub fn run(args: RenderArgs) -> CliResult {
             }
             _ => None,
         };
+        let first = o.coco.images.first();
         cameras.push(CameraSummary {
             camera: o.name.clone(),
+            width: first.map_or(0, |i| i.width),
+            height: first.map_or(0, |i| i.height),
             out: o.dir.display().to_string(),
             annotations: annotations.display().to_string(),
             labels: o.coco.annotations.len(),
@@ -276,11 +280,11 @@ pub fn run(args: RenderArgs) -> CliResult {
         labels: cameras.iter().map(|c| c.labels).sum(),
         out: args.out.display().to_string(),
         cameras,
-        adapter: maker.adapter().to_string(),
+        adapter: makers.adapter().to_string(),
         width: args.width,
         height: args.height,
         ms_per_frame: {
-            let t = maker.timings();
+            let t = makers.timings();
             if t.frames > 0 {
                 1e3 * (t.geometry_s + t.gpu_s + t.precipitation_s) / t.frames as f64
             } else {

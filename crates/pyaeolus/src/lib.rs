@@ -652,19 +652,18 @@ fn render_scenario<'py>(
     let run = || -> Result<_, SimError> {
         let (scenario_spec, base) =
             aeolus_sim::scenario_file::scenario_or_default(scenario.map(Path::new))?;
-        // None: the scenario's own cameras where it lists any, as a list of them.
-        let (names, several) = if names.is_empty() && !scenario_spec.cameras.is_empty() {
-            (scenario_spec.cameras.clone(), true)
-        } else {
-            (names, several)
-        };
+        // None: the scenario's own cameras where it lists any, as a dict of them.
+        let chosen = aeolus_sim::frames::chosen_cameras(&names, &scenario_spec);
+        let several = several || names.is_empty() && !chosen.is_empty();
+        let chosen: Vec<String> = chosen.iter().map(|&c| c.to_owned()).collect();
+        // The cameras named, or none: then the scenario's own, each with its intrinsics.
         let cameras: Vec<&str> = names.iter().map(String::as_str).collect();
         let vessels: Vec<String> = scenario_spec
             .vessels
             .iter()
             .map(|v| v.name.clone())
             .collect();
-        let mut shots: Vec<Vec<_>> = (0..cameras.len().max(1)).map(|_| Vec::new()).collect();
+        let mut shots: Vec<Vec<_>> = (0..chosen.len().max(1)).map(|_| Vec::new()).collect();
         let options = aeolus_sim::frames::FramesOptions {
             cameras: &cameras,
             spec,
@@ -676,7 +675,7 @@ fn render_scenario<'py>(
             shots[c].push(shot);
             Ok(())
         })?;
-        Ok((names, several, vessels, shots))
+        Ok((chosen, several, vessels, shots))
     };
     let (names, several, vessels, shots) = pool::run(py, run)?.map_err(|e| sim_error(py, e))?;
     let lists = shots

@@ -151,6 +151,15 @@ def test_a_scenarios_own_cameras_are_drawn_when_none_is_named(tmp_path):
     with pytest.raises(aeolus.ConfigError, match="no such vessel") as error:
         aeolus.render(str(listed))
     assert error.value.key == "cameras[1]"
+    # An entry with intrinsics of its own keeps them; the others take the call's.
+    listed.write_text('cameras = [{ camera = "overview", width = 96, height = 64 }, "chase:ego"]\n' + text)
+    shots = aeolus.render(str(listed), **size)
+    assert shots["overview"][0][0].shape == (64, 96, 3)
+    assert shots["chase:ego"][0][0].shape == (120, 160, 3)
+    listed.write_text('cameras = [{ camera = "overview", fov_deg = 500.0 }]\n' + text)
+    with pytest.raises(aeolus.ConfigError) as error:
+        aeolus.render(str(listed))
+    assert error.value.key == "cameras[0].fov_deg"
 
 
 def test_the_parallel_env_and_vec_env_render_the_whole_scene():

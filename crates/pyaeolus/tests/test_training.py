@@ -50,7 +50,7 @@ def test_ppo_learns_to_reach_waypoints_better_than_a_random_policy():
     history = train(aeolus.VecEnv(EASY), config)["history"]
     last = history[-8:]
     learned_return = float(np.nanmean([h["mean_return"] for h in last]))
-    learned_success = float(np.mean([h["success_rate"] for h in last]))
+    learned_success = float(np.nanmean([h["success_rate"] for h in last]))
     print(f"random: return {random_return:.2f}, success {random_success:.3f}; "
           f"PPO: return {learned_return:.2f}, success {learned_success:.3f}")
     assert learned_return > random_return + 15.0
@@ -117,6 +117,10 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/waypoints.toml",
         "own_motion/colav.toml",
         "own_motion/traffic.toml",
+        "own_motion/multi.toml",
+        "own_motion/clearance.toml",
+        "own_motion/apparent.toml",
+        "own_motion/stand_on.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -378,3 +382,16 @@ def _first_and_second_ctrl_c(DeferredInterrupt):
         assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     finally:
         signal.signal(signal.SIGTERM, inherited)
+
+
+def test_an_update_in_which_no_episode_ended_records_its_rates_as_nan_not_zero():
+    from aeolus.train.trainer import _record, _Rollout
+
+    empty = _Rollout.empty(4, 2, 3)
+    record = _record(1, 8, 8, 1.0, empty, {})
+    assert record["episodes"] == 0
+    assert np.isnan(record["success_rate"]) and np.isnan(record["mean_return"])
+    ended = _Rollout.empty(4, 2, 3)
+    ended.returns, ended.length_ratios, ended.reached = [1.0, 3.0, 2.0, 0.0], [0.5] * 4, 1
+    record = _record(1, 8, 8, 1.0, ended, {})
+    assert record["success_rate"] == 0.25 and record["mean_return"] == 1.5

@@ -532,7 +532,8 @@ pub struct FramesOptions<'a> {
     /// instant (none: the scenario's `cameras`, or where it lists none the first vessel's
     /// forward camera).
     pub cameras: &'a [&'a str],
-    /// Their intrinsics.
+    /// Their intrinsics, and those of the scenario's cameras where their entries give
+    /// none.
     pub spec: CameraSpec,
     /// Frames at most, each camera (fewer when the scenario ends first).
     pub frames: usize,
@@ -542,9 +543,10 @@ pub struct FramesOptions<'a> {
     pub stop: Option<&'a std::sync::atomic::AtomicBool>,
 }
 
-/// The cameras the scenario `spec` lists (its `cameras`), in `world`; an error names the
-/// entry (`cameras[i]`): one that is not a camera, or one listed twice (its frames would
-/// go where the first's do).
+/// The cameras the scenario `spec` lists (its `cameras`), in `world`, each with the
+/// intrinsics `camera_spec` but for those its entry gives; an error names the entry
+/// (`cameras[i]`, `cameras[i].width`, …): one that is not a camera, intrinsics out of
+/// range, or a camera listed twice (its frames would go where the first's do).
 pub fn scenario_cameras(
     spec: &crate::world::ScenarioSpec,
     world: &World,
@@ -554,13 +556,21 @@ pub fn scenario_cameras(
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            if spec.cameras[..i].contains(c) {
+            let name = &c.camera;
+            if spec.cameras[..i].iter().any(|d| d.camera == *name) {
                 return Err(SimError::invalid(
                     format!("cameras[{i}]"),
-                    format!("`{c}` is listed twice; list each camera once"),
+                    format!("`{name}` is listed twice; list each camera once"),
                 ));
             }
-            WorldCamera::named(world, Some(c), camera_spec).map_err(|e| match e {
+            let own = CameraSpec {
+                width: c.width.unwrap_or(camera_spec.width),
+                height: c.height.unwrap_or(camera_spec.height),
+                fov_deg: c.fov_deg.unwrap_or(camera_spec.fov_deg),
+                ..camera_spec
+            };
+            own.validate(&format!("cameras[{i}]"))?;
+            WorldCamera::named(world, Some(name), own).map_err(|e| match e {
                 SimError::Invalid { message, .. } => {
                     SimError::invalid(format!("cameras[{i}]"), message)
                 }
@@ -570,16 +580,75 @@ pub fn scenario_cameras(
         .collect()
 }
 
+/// The cameras a render draws: those `named` (on a command line, in a call), or where
+/// none is, the scenario's own `cameras` (empty where it lists none: then the default
+/// camera): the rule [`scenario_frames`] draws by, for callers that name its outputs
+/// (the CLI's folders, the Python binding's dictionary keys).
+pub fn chosen_cameras<'a, S: AsRef<str>>(
+    named: &'a [S],
+    spec: &'a crate::world::ScenarioSpec,
+) -> Vec<&'a str> {
+    if named.is_empty() {
+        spec.cameras.iter().map(|c| c.camera.as_str()).collect()
+    } else {
+        named.iter().map(AsRef::as_ref).collect()
+    }
+}
+
+/// The frame makers of a render, one for each camera intrinsics in it (a rasteriser draws
+/// one image size and field of view).
+#[derive(Debug, Default)]
+pub struct FrameMakers {
+    makers: Vec<FrameMaker>,
+}
+
+impl FrameMakers {
+    /// The maker of `spec`'s images, made the first time they are asked for.
+    pub fn for_spec(
+        &mut self,
+        model: &WorldModel,
+        spec: &CameraSpec,
+    ) -> Result<&mut FrameMaker, SimError> {
+        let k = match self.makers.iter().position(|m| m.spec() == spec) {
+            Some(k) => k,
+            None => {
+                self.makers.push(FrameMaker::new(model, spec)?);
+                self.makers.len() - 1
+            }
+        };
+        Ok(&mut self.makers[k])
+    }
+
+    /// The adapter the frames are drawn on (every maker asks for the same one); empty
+    /// before the first.
+    pub fn adapter(&self) -> &str {
+        self.makers.first().map_or("", FrameMaker::adapter)
+    }
+
+    /// Where the time of all their frames went.
+    pub fn timings(&self) -> aeolus_render::RenderTimings {
+        let mut all = aeolus_render::RenderTimings::default();
+        for t in self.makers.iter().map(FrameMaker::timings) {
+            all.frames += t.frames;
+            all.geometry_s += t.geometry_s;
+            all.gpu_s += t.gpu_s;
+            all.precipitation_s += t.precipitation_s;
+        }
+        all
+    }
+}
+
 /// Runs the scenario `spec` (files relative to `base`) and hands `on_frame` the world, the
 /// camera's index in `options.cameras` (or, where that is empty, in the scenario's
 /// `cameras`) and its frame, for every camera at t = 0 and every
-/// `every` physics steps after. Returns the frame maker too, for its adapter and timings.
+/// `every` physics steps after. Returns the frame makers too, for their adapter and
+/// timings.
 pub fn scenario_frames(
     spec: &crate::world::ScenarioSpec,
     base: &std::path::Path,
     options: &FramesOptions<'_>,
     mut on_frame: impl FnMut(&World, usize, CameraFrame) -> Result<(), SimError>,
-) -> Result<(FramesRun, FrameMaker), SimError> {
+) -> Result<(FramesRun, FrameMakers), SimError> {
     let FramesOptions {
         cameras,
         spec: camera_spec,
@@ -608,7 +677,7 @@ pub fn scenario_frames(
     } else {
         vec![WorldCamera::named(&world, None, camera_spec)?]
     };
-    let mut maker = FrameMaker::new(&model, &camera_spec)?;
+    let mut makers = FrameMakers::default();
     let total_steps = (spec.duration / spec.dt).round() as u64;
     let frames = frames.min((total_steps / every + 1) as usize);
     let stopped = || stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed));
@@ -630,13 +699,14 @@ pub fn scenario_frames(
         }
         // Every camera's frame k has the same rain and snow seed: one instant, one sky.
         for (c, camera) in cameras.iter().enumerate() {
+            let maker = makers.for_spec(&model, &camera.spec)?;
             let shot = maker.render(&world, camera, spec.seed.wrapping_add(k as u64))?;
             on_frame(&world, c, shot)?;
         }
         run.frames += 1;
     }
     run.sim_time_s = world.time;
-    Ok((run, maker))
+    Ok((run, makers))
 }
 
 #[cfg(test)]

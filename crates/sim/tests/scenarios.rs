@@ -352,3 +352,41 @@ fn a_large_fleet_summarises_each_vessels_nearest_pairs_only() {
     assert_eq!(summary.pairs, "all");
     assert_eq!(summary.vessels["ego"].cpa.len(), 1);
 }
+
+#[test]
+fn a_scenarios_cameras_are_names_or_tables_with_intrinsics_and_bad_tables_name_the_key() {
+    use aeolus_sim::world::ScenarioCamera;
+    let base = std::fs::read_to_string(scenario("head_on.toml")).unwrap();
+    let with = |cameras: &str| format!("cameras = {cameras}\n{base}");
+    let spec = parse_scenario(
+        &with(r#"["ego", { camera = "overview", width = 320, fov_deg = 70.0 }]"#),
+        "cameras.toml",
+    )
+    .unwrap();
+    assert_eq!(
+        spec.cameras,
+        vec![
+            ScenarioCamera::named("ego"),
+            ScenarioCamera {
+                camera: "overview".into(),
+                width: Some(320),
+                height: None,
+                fov_deg: Some(70.0),
+            },
+        ]
+    );
+    for (cameras, says) in [
+        (r#"[{ camera = "ego", fov = 70.0 }]"#, "unknown field `fov`"),
+        (r#"[{ width = 320 }]"#, "missing field `camera`"),
+        (r#"[{ camera = "ego", width = -5 }]"#, "width"),
+        ("[3]", "a camera as --camera names it"),
+    ] {
+        let err = parse_scenario(&with(cameras), "bad.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(says) && err.contains("bad.toml"),
+            "{cameras}: {err}"
+        );
+    }
+}

@@ -41,6 +41,6 @@ pub use observation::{
 pub use outcome::{EpisodeStatus, Outcome, outcome, terminal_reward};
 pub use reward::{RewardInput, RewardParams, RewardTerms, step_reward};
 pub use shaping::{
-    ColregShaping, EncounterMemory, OwnMotion, apparent_term, classify_track, clearance_term,
-    colreg_shaping, shaping_term, update_situations,
+    ColregShaping, EncounterMemory, OwnMotion, StandOnReference, apparent_term, classify_track,
+    clearance_term, colreg_shaping, shaping_term, stand_on_change, update_situations,
 };

@@ -386,6 +386,8 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
     let own = OwnMotion {
         velocity: input.velocity,
         heading,
+        waypoint: (input.to_waypoint != DVec2::ZERO)
+            .then(|| input.to_waypoint.y.atan2(input.to_waypoint.x)),
     };
     let r_c = colreg_shaping(&own, input.tracks, input.encounters, &params.colreg);
     let r_total = r_n + r_s + r_d + r_x + r_c;

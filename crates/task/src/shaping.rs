@@ -18,10 +18,24 @@
 //!   instead, a 30° alteration of a motorboat at 5 m/s would earn a tenth, less than the
 //!   navigation reward it gives up: measured, the policy did not learn to give way.)
 //! - **Stand-on** (crossing with the target to port, being overtaken): hold course until
-//!   the late range, where rule 17(a)(ii) and (b) let it act. The term is −|Δψ|/Δψ_ref,
+//!   the late range, where rule 17(a)(ii) and (b) let it act. The term is −|Δψ|/Δψ_so,
 //!   at most −1, beyond that range, for the heading's change Δψ since the encounter
 //!   began: a change of course, not the act of turning, so that a quick turn onto a new
-//!   course costs as long as the course is held (a yaw-rate penalty would not).
+//!   course costs as long as the course is held (a yaw-rate penalty would not). Two
+//!   options make it hold for the benchmark's rule 17 (off by default): a stand-on
+//!   encounter remembered from farther out than the give-way ones (`stand_on_range`; the
+//!   sixth stage's policy turned away from a give-way vessel at first sight, 420 m, before
+//!   the 300 m at which the encounter began and was charged), and the course measured
+//!   from the waypoint (`stand_on_reference`): `either`, the lesser of the change since
+//!   the encounter began and the heading's angle off the bearing to the waypoint, so that
+//!   a vessel that meets a target while still turning onto its route — as the training
+//!   scene's vessels do, spawned on random headings — is not charged for settling on the
+//!   course it stands on with (measured, a 500 m range without this made `imazu` worse,
+//!   issue 17); `waypoint`, the angle off the waypoint's bearing alone, which also charges
+//!   a turn made before the encounter began (the sixth stage's policy turns 17-28° to
+//!   starboard in its first second, before its radar has swept, whatever it meets). The
+//!   stand-on term may carry a weight of its own
+//!   (`stand_on_weight`), against the give-way terms it would otherwise share w_C with.
 //! - Overtaking (rule 13: keep clear, either side) and safe passings get no situation
 //!   term: the paper's distance penalties already cover them.
 //! - **Apparent action** (rule 16: "early and substantial action"; rule 8(b): "large
@@ -46,7 +60,7 @@
 //! target's course over ground as its heading, when the risk of collision arises, and
 //! kept until the encounter ends ([`update_situations`]).
 
-use aeolus_colreg::{Sample, ScoreParams, Situation, classify, wrap};
+use aeolus_colreg::{Role, Sample, ScoreParams, Situation, classify, wrap};
 use aeolus_sensors::Track;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -85,6 +99,34 @@ pub struct ColregShaping {
     /// Weight w_app of the apparent-action term per physics step (give-way: the turn to
     /// starboard since the encounter began over `course_deg`, at most 1). Default 0: off.
     pub apparent_weight: f64,
+    /// Stand-on encounters (crossing with the target to port, being overtaken) begin and
+    /// are kept within this range, m; give-way ones within `range`. Default: `range`.
+    pub stand_on_range: Option<f64>,
+    /// Change of course Δψ_so at which the stand-on penalty is whole, degrees. Default:
+    /// `course_deg`. (The benchmark counts a change of 5° as a manoeuvre.)
+    pub stand_on_deg: Option<f64>,
+    /// Weight of the stand-on term per physics step, in place of w_C for it. Default:
+    /// `weight`.
+    pub stand_on_weight: Option<f64>,
+    /// What a stand-on vessel's change of course is measured from (see the module
+    /// documentation). Default `encounter`.
+    pub stand_on_reference: StandOnReference,
+}
+
+/// What a stand-on vessel's change of course Δψ is measured from
+/// (`rewards.colreg.stand_on_reference`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StandOnReference {
+    /// Its heading when the encounter began.
+    #[default]
+    Encounter,
+    /// The lesser of the change since the encounter began and the angle off the bearing
+    /// to its waypoint.
+    Either,
+    /// The angle off the bearing to its waypoint (the encounter's heading where it has
+    /// none).
+    Waypoint,
 }
 
 impl Default for ColregShaping {
@@ -100,6 +142,10 @@ impl Default for ColregShaping {
             clearance_weight: 0.0,
             safe_distance: 30.0,
             apparent_weight: 0.0,
+            stand_on_range: None,
+            stand_on_deg: None,
+            stand_on_weight: None,
+            stand_on_reference: StandOnReference::Encounter,
         }
     }
 }
@@ -129,7 +175,40 @@ impl ColregShaping {
             "",
         )?;
         check(key("safe_distance"), self.safe_distance, 0.1, 1e4, " m")?;
-        check(key("apparent_weight"), self.apparent_weight, 0.0, 100.0, "")
+        check(key("apparent_weight"), self.apparent_weight, 0.0, 100.0, "")?;
+        if let Some(r) = self.stand_on_range {
+            check(
+                key("stand_on_range"),
+                r,
+                self.late_range.max(1.0),
+                1e5,
+                " m",
+            )?;
+        }
+        if let Some(d) = self.stand_on_deg {
+            check(key("stand_on_deg"), d, 0.1, 180.0, " degrees")?;
+        }
+        if let Some(w) = self.stand_on_weight {
+            check(key("stand_on_weight"), w, 0.0, 100.0, "")?;
+        }
+        Ok(())
+    }
+
+    /// Whether any term that reads the encounters under way is on (w_C, w_so or w_app):
+    /// where none is, the scene need not track them.
+    pub fn reads_encounters(&self) -> bool {
+        self.weight != 0.0
+            || self.stand_on_weight.unwrap_or(self.weight) != 0.0
+            || self.apparent_weight != 0.0
+    }
+
+    /// The range within which an encounter in `situation` begins and is kept, m:
+    /// `stand_on_range` for a stand-on vessel, `range` otherwise.
+    pub fn reach(&self, situation: Situation) -> f64 {
+        match situation.role() {
+            Role::StandOn => self.stand_on_range.unwrap_or(self.range),
+            _ => self.range,
+        }
     }
 }
 
@@ -140,6 +219,9 @@ pub struct OwnMotion {
     pub velocity: DVec2,
     /// Heading, rad counterclockwise from east.
     pub heading: f64,
+    /// Bearing of its waypoint, rad counterclockwise from east; `None` where it has none
+    /// (read only by `stand_on_reference` `either` and `waypoint`).
+    pub waypoint: Option<f64>,
 }
 
 /// One encounter under way, as remembered from when its risk of collision arose.
@@ -157,7 +239,8 @@ pub struct EncounterMemory {
 /// to have a course, or no risk of collision (rule 13-15 sectors, `aeolus_colreg`).
 pub fn classify_track(own: &OwnMotion, track: &Track, params: &ColregShaping) -> Option<Situation> {
     let target_velocity = track.velocity.truncate();
-    if track.distance > params.range || target_velocity.length() < params.min_target_speed {
+    let farthest = params.range.max(params.stand_on_range.unwrap_or(0.0));
+    if track.distance > farthest || target_velocity.length() < params.min_target_speed {
         return None;
     }
     let own_sample = Sample {
@@ -177,7 +260,8 @@ pub fn classify_track(own: &OwnMotion, track: &Track, params: &ColregShaping) ->
         head_on_deg: params.head_on_deg,
         ..ScoreParams::default()
     };
-    Some(classify(&own_sample, &target, &score)).filter(|&s| s != Situation::Safe)
+    Some(classify(&own_sample, &target, &score))
+        .filter(|&s| s != Situation::Safe && track.distance <= params.reach(s))
 }
 
 /// Unit vector from the own vessel toward the tracked target, world frame.
@@ -190,7 +274,8 @@ fn line_of_sight(own: &OwnMotion, track: &Track) -> DVec2 {
 /// classified in now: a give-way vessel 20° to starboard of a head-on target sees it on
 /// its port bow, where it would stand on). An encounter ends when its target is out of
 /// range or untracked, or the two are opening (past and clear, rule 13(d)); then a new
-/// risk is classified afresh. `encounters` is the agent's memory of them.
+/// risk is classified afresh. `encounters` is the agent's memory of them. The range is
+/// the situation's ([`ColregShaping::reach`]).
 pub fn update_situations(
     own: &OwnMotion,
     tracks: &[Track],
@@ -198,9 +283,9 @@ pub fn update_situations(
     encounters: &mut Vec<EncounterMemory>,
 ) {
     encounters.retain(|e| {
-        tracks
-            .iter()
-            .any(|t| t.target == e.target && t.distance <= params.range && !opening(own, t))
+        tracks.iter().any(|t| {
+            t.target == e.target && t.distance <= params.reach(e.situation) && !opening(own, t)
+        })
     });
     for t in tracks {
         if encounters.iter().all(|e| e.target != t.target) {
@@ -222,7 +307,7 @@ fn opening(own: &OwnMotion, track: &Track) -> bool {
 
 /// The term of the encounter `memory` with the target of `track`, in [−1, 1] (see the
 /// module documentation): give-way, the anticlockwise turn of the line of sight; stand-on
-/// beyond the late range, −|Δψ|/Δψ_ref; otherwise 0.
+/// beyond the late range, −|Δψ|/Δψ_so ([`stand_on_change`]); otherwise 0.
 pub fn shaping_term(
     own: &OwnMotion,
     track: &Track,
@@ -238,10 +323,25 @@ pub fn shaping_term(
             (ccw / relative.length().max(1.0)).clamp(-1.0, 1.0)
         }
         Situation::CrossingStandOn | Situation::Overtaken if track.distance > params.late_range => {
-            let change = wrap(own.heading - memory.heading).abs().to_degrees();
-            -(change / params.course_deg).min(1.0)
+            let whole = params.stand_on_deg.unwrap_or(params.course_deg);
+            -(stand_on_change(own, memory, params).to_degrees() / whole).min(1.0)
         }
         _ => 0.0,
+    }
+}
+
+/// A stand-on vessel's change of course Δψ, rad in [0, π], from what
+/// `stand_on_reference` says: its heading when the encounter began, the lesser of that
+/// and the heading's angle off the bearing to its waypoint, or that angle alone.
+pub fn stand_on_change(own: &OwnMotion, memory: &EncounterMemory, params: &ColregShaping) -> f64 {
+    let since = wrap(own.heading - memory.heading).abs();
+    let off = own
+        .waypoint
+        .map(|bearing| wrap(own.heading - bearing).abs());
+    match (params.stand_on_reference, off) {
+        (StandOnReference::Either, Some(off)) => since.min(off),
+        (StandOnReference::Waypoint, Some(off)) => off,
+        _ => since,
     }
 }
 
@@ -266,8 +366,9 @@ pub fn apparent_term(own: &OwnMotion, memory: &EncounterMemory, params: &ColregS
     }
 }
 
-/// r_C = w_C · Σ over the `encounters` under way (see [`update_situations`]) of their
-/// terms + w_app · Σ over them of their apparent-action terms + w_clear · Σ over the
+/// r_C = w_C · Σ over the give-way `encounters` under way (see [`update_situations`]) of
+/// their terms + w_so · Σ over the stand-on ones of theirs (w_so = `stand_on_weight`,
+/// by default w_C) + w_app · Σ over them of their apparent-action terms + w_clear · Σ over the
 /// tracks of their clearance terms; 0 with every weight 0, the paper's reward. An
 /// encounter whose target is no longer tracked gets no term.
 pub fn colreg_shaping(
@@ -277,22 +378,31 @@ pub fn colreg_shaping(
     params: &ColregShaping,
 ) -> f64 {
     let mut r_c = 0.0;
-    if params.weight != 0.0 || params.apparent_weight != 0.0 {
+    let stand_on_weight = params.stand_on_weight.unwrap_or(params.weight);
+    if params.reads_encounters() {
         // One pass over the encounters whose targets are tracked, both sums at once.
         // The apparent term is a sum, as the others: the alteration is owed to each vessel
         // given way to. (Measured, the largest term instead taught the sixth stage no 30°
         // alteration in a crossing, 0 % passed on `paper` against 100 %; the sum's cost is
         // a wider turn among several targets, into the island beside the route in 8 of
         // `random --islands`' 200 cases against 3: issue 17.)
-        let (mut situation, mut apparent) = (0.0, 0.0);
+        let (mut situation, mut stand_on, mut apparent) = (0.0, 0.0, 0.0);
         for e in encounters {
             if let Some(t) = tracks.iter().find(|t| t.target == e.target) {
-                situation += shaping_term(own, t, e, params);
+                let term = shaping_term(own, t, e, params);
+                if e.situation.role() == Role::StandOn {
+                    stand_on += term;
+                } else {
+                    situation += term;
+                }
                 apparent += apparent_term(own, e, params);
             }
         }
         if params.weight != 0.0 {
             r_c += params.weight * situation;
+        }
+        if stand_on_weight != 0.0 {
+            r_c += stand_on_weight * stand_on;
         }
         if params.apparent_weight != 0.0 {
             r_c += params.apparent_weight * apparent;

@@ -1,13 +1,14 @@
 //! The COLREG shaping reward r_C against hand-worked encounters: the own vessel heads north
 //! at 5 m/s, the targets at 5 m/s on a collision course unless said.
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use aeolus_colreg::Situation;
 use aeolus_sensors::Track;
 use aeolus_task::{
-    ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, apparent_term,
-    classify_track, clearance_term, colreg_shaping, shaping_term, step_reward, update_situations,
+    ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, StandOnReference,
+    apparent_term, classify_track, clearance_term, colreg_shaping, shaping_term, stand_on_change,
+    step_reward, update_situations,
 };
 use glam::DVec2;
 
@@ -16,6 +17,7 @@ fn own(heading: f64, speed: f64) -> OwnMotion {
     OwnMotion {
         velocity: DVec2::from_angle(heading) * speed,
         heading,
+        waypoint: None,
     }
 }
 
@@ -163,6 +165,128 @@ fn the_stand_on_vessel_is_charged_for_changing_course_until_the_late_range() {
 }
 
 #[test]
+fn the_stand_on_options_reach_farther_charge_sooner_and_allow_the_waypoint_course() {
+    let p = ColregShaping {
+        stand_on_range: Some(600.0),
+        stand_on_deg: Some(10.0),
+        ..on()
+    };
+    let north = own(FRAC_PI_2, 5.0);
+    // At 450 m (beyond the 300 m range, inside the stand-on range): a vessel giving way
+    // to the own one from 45° on the port bow begins an encounter, a head-on one not yet.
+    let s = 450.0 / 2f64.sqrt();
+    let (east, south) = (DVec2::new(5.0, 0.0), DVec2::new(0.0, -5.0));
+    let stand_on_far = track(&north, DVec2::new(-s, s), east);
+    let head_on_far = track(&north, DVec2::new(0.0, 450.0), south);
+    assert_eq!(
+        classify_track(&north, &stand_on_far, &p),
+        Some(Situation::CrossingStandOn)
+    );
+    assert_eq!(classify_track(&north, &head_on_far, &p), None);
+    assert_eq!(
+        classify_track(&north, &stand_on_far, &on()),
+        None,
+        "default"
+    );
+    let mut situations = Vec::new();
+    update_situations(&north, &[stand_on_far, head_on_far], &p, &mut situations);
+    assert_eq!(situations, vec![memory(Situation::CrossingStandOn)]);
+    // A head-on encounter begun inside 300 m ends when it is 450 m off; the stand-on one
+    // is kept there.
+    let mut head_on = vec![EncounterMemory {
+        target: 8,
+        ..memory(Situation::HeadOn)
+    }];
+    let mut far_8 = head_on_far;
+    far_8.target = 8;
+    update_situations(&north, &[far_8], &p, &mut head_on);
+    assert!(head_on.is_empty());
+    update_situations(&north, &[stand_on_far], &p, &mut situations);
+    assert_eq!(situations.len(), 1);
+
+    // Whole at 10°: 5° costs half.
+    let stand_on = memory(Situation::CrossingStandOn);
+    let at = DVec2::new(-150.0, 150.0);
+    let term =
+        |o: &OwnMotion, p: &ColregShaping| shaping_term(o, &track(o, at, east), &stand_on, p);
+    let five = own(FRAC_PI_2 - 5f64.to_radians(), 5.0);
+    assert!((term(&five, &p) + 0.5).abs() < 1e-12);
+
+    // The encounter began heading north; the waypoint bears north-east (45°, π/4 from
+    // east). Settled on the waypoint's bearing, 45° from the north: charged wholly from
+    // the encounter's heading, not at all from either or the waypoint's.
+    let from = |stand_on_reference| ColregShaping {
+        stand_on_reference,
+        ..p
+    };
+    let (either, waypoint) = (
+        from(StandOnReference::Either),
+        from(StandOnReference::Waypoint),
+    );
+    let toward = |heading: f64| OwnMotion {
+        waypoint: Some(FRAC_PI_4),
+        ..own(heading, 5.0)
+    };
+    assert_eq!(term(&toward(FRAC_PI_4), &p), -1.0);
+    assert_eq!(term(&toward(FRAC_PI_4), &either), 0.0);
+    assert_eq!(term(&toward(FRAC_PI_4), &waypoint), 0.0);
+    // 5° off the north (40° off the waypoint): the lesser, 5°, counts with either; the
+    // waypoint's 40° alone, the whole, with the waypoint.
+    let off = toward(FRAC_PI_2 - 5f64.to_radians());
+    assert!((stand_on_change(&off, &stand_on, &either) - 5f64.to_radians()).abs() < 1e-12);
+    assert!((term(&off, &either) + 0.5).abs() < 1e-12);
+    assert!((stand_on_change(&off, &stand_on, &waypoint) - 40f64.to_radians()).abs() < 1e-12);
+    assert_eq!(term(&off, &waypoint), -1.0);
+    // 20° past the waypoint's bearing (65° off the north): 20° counts with either.
+    let past = toward(FRAC_PI_4 - 20f64.to_radians());
+    assert!((stand_on_change(&past, &stand_on, &either) - 20f64.to_radians()).abs() < 1e-12);
+    // Across the ±180° cut: heading 175°, waypoint bearing −175°, 10° apart.
+    let cut = OwnMotion {
+        waypoint: Some(-175f64.to_radians()),
+        ..own(175f64.to_radians(), 5.0)
+    };
+    assert!((stand_on_change(&cut, &stand_on, &waypoint) - 10f64.to_radians()).abs() < 1e-12);
+    // Without a waypoint both read the encounter's heading alone.
+    let lost = OwnMotion {
+        waypoint: None,
+        ..toward(FRAC_PI_4)
+    };
+    assert_eq!(term(&lost, &either), -1.0);
+    assert_eq!(term(&lost, &waypoint), -1.0);
+    // A weight of its own: the stand-on term under w_so, a give-way one under w_C.
+    let weighted = ColregShaping {
+        stand_on_weight: Some(2.0),
+        ..p
+    };
+    let target = |o: &OwnMotion, at: DVec2, v: DVec2, situation| {
+        let t = track(o, at, v);
+        let e = memory(situation);
+        (
+            colreg_shaping(o, &[t], &[e], &weighted),
+            shaping_term(o, &t, &e, &weighted),
+        )
+    };
+    let (r_c, term) = target(&five, at, east, Situation::CrossingStandOn);
+    assert!(term < 0.0 && (r_c - 2.0 * term).abs() < 1e-12);
+    let (r_c, term) = target(
+        &five,
+        DVec2::new(150.0, 150.0),
+        -east,
+        Situation::CrossingGiveWay,
+    );
+    assert!(term != 0.0 && (r_c - 0.1 * term).abs() < 1e-12);
+    // The give-way terms do not read it.
+    assert_eq!(
+        apparent_term(
+            &toward(FRAC_PI_4),
+            &memory(Situation::CrossingGiveWay),
+            &waypoint
+        ),
+        1.0
+    );
+}
+
+#[test]
 fn overtaking_safe_slow_and_distant_targets_get_no_term() {
     let p = on();
     let north = own(FRAC_PI_2, 5.0);
@@ -215,6 +339,34 @@ fn the_shaping_adds_to_the_papers_total_and_is_off_by_default() {
     assert!((shaped.r_c - colreg_shaping(&north, &tracks, &situations, &on())).abs() < 1e-15);
     assert!((shaped.r_total - (paper.r_total + shaped.r_c)).abs() < 1e-12);
     assert_eq!(shaped.reward, shaped.r_total);
+
+    // The waypoint reaches the stand-on term through the reward's input: a stand-on
+    // vessel 20° to starboard of the heading its encounter began on, on its waypoint's
+    // bearing, is charged the whole 10° with the encounter's heading alone, nothing with
+    // the waypoint's.
+    let port_target = [track(
+        &north,
+        DVec2::new(-150.0, 150.0),
+        DVec2::new(5.0, 0.0),
+    )];
+    let stand_on = [memory(Situation::CrossingStandOn)];
+    let params = |stand_on_reference| RewardParams {
+        colreg: ColregShaping {
+            stand_on_deg: Some(10.0),
+            stand_on_reference,
+            ..on()
+        },
+        ..RewardParams::default()
+    };
+    let input = RewardInput {
+        to_waypoint: input.forward,
+        tracks: &port_target,
+        encounters: &stand_on,
+        ..input
+    };
+    let r_c = |reference| step_reward(&input, &params(reference)).r_c;
+    assert!((r_c(StandOnReference::Encounter) + 0.1).abs() < 1e-12);
+    assert_eq!(r_c(StandOnReference::Waypoint), 0.0);
 }
 
 #[test]
@@ -348,4 +500,31 @@ fn bad_shaping_constants_name_their_key() {
     };
     let e = params.validate("rewards").unwrap_err();
     assert_eq!(e.key, "rewards.colreg.apparent_weight");
+    // A stand-on range inside the late range would charge nothing.
+    for (bad, key) in [
+        (
+            ColregShaping {
+                stand_on_range: Some(50.0),
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.stand_on_range",
+        ),
+        (
+            ColregShaping {
+                stand_on_weight: Some(-1.0),
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.stand_on_weight",
+        ),
+        (
+            ColregShaping {
+                stand_on_deg: Some(f64::NAN),
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.stand_on_deg",
+        ),
+    ] {
+        params.colreg = bad;
+        assert_eq!(params.validate("rewards").unwrap_err().key, key);
+    }
 }

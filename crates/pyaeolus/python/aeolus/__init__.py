@@ -60,7 +60,8 @@ def render(
     for one following it, `overview` (or `overview:HEADING_DEG,TILT_DEG`) for one over all
     the vessels, `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` for a still one. A list of cameras
     draws them all in one run and returns a dict of frame lists by camera. None: the
-    scenario's own `cameras`, as such a list, where it lists any; otherwise the first
+    scenario's own `cameras`, as such a list, where it lists any (each at the size and
+    field of view its entry gives, else `width`, `height`, `fov_deg`); otherwise the first
     vessel's forward camera. Each label is a dict: `vessel` (index), `name`, `bbox`
     [x, y, width, height] in pixels, `truncated`, `visible_pixels`, `distance_m`,
     `contrast`."""

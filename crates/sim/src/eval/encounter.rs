@@ -162,11 +162,13 @@ impl EncounterEnv {
         }
         radar_step(&self.config.radar, &mut self.radar, &scene, 0, dt);
         let shaping = &self.config.rewards.colreg;
-        if shaping.weight > 0.0 {
+        if shaping.reads_encounters() {
             let me = &scene.vessels[0];
             let own = crate::task::OwnMotion {
                 velocity: me.velocity.truncate(),
                 heading: me.heading,
+                // Classifying reads no waypoint (the stand-on term does).
+                waypoint: None,
             };
             crate::task::update_situations(&own, &self.radar.tracks, shaping, &mut self.encounters);
         }

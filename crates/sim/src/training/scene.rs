@@ -616,11 +616,13 @@ impl TrainingScene {
                             .tracks
                             .retain(|t| t.target / per_area == agent.area);
                     }
-                    if shaping.weight > 0.0 {
+                    if shaping.reads_encounters() {
                         let me = &scene.vessels[i];
                         let own = OwnMotion {
                             velocity: me.velocity.truncate(),
                             heading: me.heading,
+                            // Classifying reads no waypoint (the stand-on term does).
+                            waypoint: None,
                         };
                         update_situations(
                             &own,

@@ -38,6 +38,7 @@ pub use policy_pilot::PolicyPilot;
 pub use region::PhysicsRegion;
 pub use sea::Sea;
 pub use spec::{
-    RecordingSpec, RegionSpec, ScenarioSpec, SeaSpec, StartPose, VesselEntry, WallSpec,
+    RecordingSpec, RegionSpec, ScenarioCamera, ScenarioSpec, SeaSpec, StartPose, VesselEntry,
+    WallSpec,
 };
 pub use world::{CollisionFlags, StepTimings, VesselBody, World};

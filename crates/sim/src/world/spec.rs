@@ -127,12 +127,83 @@ pub struct ScenarioSpec {
     /// The cameras `aeolus render` and `aeolus.render` draw when none is named, each as
     /// `--camera` takes it: a vessel's name (its forward camera), `chase:NAME`,
     /// `overview[:HEADING_DEG,TILT_DEG]` or `fixed:X,Y,Z,HEADING_DEG,TILT_DEG` (see
-    /// `aeolus_sim::frames::WorldCamera::named`). Default none: the first vessel's forward
-    /// camera. Checked when the scenario is rendered.
+    /// `aeolus_sim::frames::WorldCamera::named`), or a table that also gives it intrinsics
+    /// of its own ([`ScenarioCamera`]). Default none: the first vessel's forward camera.
+    /// Checked when the scenario is rendered.
     #[serde(default)]
-    pub cameras: Vec<String>,
+    pub cameras: Vec<ScenarioCamera>,
     /// The vessels.
     pub vessels: Vec<VesselEntry>,
+}
+
+/// One of a scenario's `cameras`: the camera, and where the entry is a table
+/// (`{ camera = "overview", width = 1280, height = 720, fov_deg = 70.0 }`), intrinsics of
+/// its own; what it leaves out comes from the render (`--width`, `--height`, `--fov`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ScenarioCamera {
+    /// The camera, as `--camera` names it.
+    pub camera: String,
+    /// Image width, pixels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width: Option<u32>,
+    /// Image height, pixels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<u32>,
+    /// Horizontal field of view, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fov_deg: Option<f64>,
+}
+
+impl ScenarioCamera {
+    /// A camera named as `--camera` takes it, with the render's intrinsics.
+    pub fn named(camera: impl Into<String>) -> Self {
+        Self {
+            camera: camera.into(),
+            ..Self::default()
+        }
+    }
+}
+
+/// The table form of a [`ScenarioCamera`], keys checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraTable {
+    camera: String,
+    width: Option<u32>,
+    height: Option<u32>,
+    fov_deg: Option<f64>,
+}
+
+impl<'de> Deserialize<'de> for ScenarioCamera {
+    /// A string or a table. Written out, not `#[serde(untagged)]`, so that a bad table
+    /// is told by its key ("unknown field `fov`, expected one of …") rather than as
+    /// matching no variant.
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Entry;
+        impl<'de> serde::de::Visitor<'de> for Entry {
+            type Value = ScenarioCamera;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a camera as --camera names it, or a table with `camera` and any of `width`, `height`, `fov_deg`")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(ScenarioCamera::named(v))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<Self::Value, A::Error> {
+                let t =
+                    CameraTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                Ok(ScenarioCamera {
+                    camera: t.camera,
+                    width: t.width,
+                    height: t.height,
+                    fov_deg: t.fov_deg,
+                })
+            }
+        }
+        deserializer.deserialize_any(Entry)
+    }
 }
 
 impl ScenarioSpec {

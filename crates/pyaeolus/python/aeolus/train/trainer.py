@@ -232,7 +232,8 @@ def _record(update: int, steps_done: int, total: int, elapsed: float, buf: _Roll
         "episodes": len(returns),
         "mean_return": float(np.mean(returns)) if returns else float("nan"),
         "mean_length_ratio": float(np.mean(ratios)) if ratios else float("nan"),
-        "success_rate": buf.reached / len(returns) if returns else 0.0,
+        # NaN, as the means above, where no episode ended: 0.0 would read as all failed.
+        "success_rate": buf.reached / len(returns) if returns else float("nan"),
         **{f"reward/{k}": v / buf.rew.shape[0] for k, v in buf.term_sums.items()},
         **stats,
     }
