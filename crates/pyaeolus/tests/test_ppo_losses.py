@@ -58,3 +58,21 @@ def test_the_value_clip_keeps_the_pessimistic_error():
     # Unclipped error (2 − 3)² = 1; clipped V = 0.5, (0.5 − 3)² = 6.25: the max is taken.
     assert torch.isclose(plain["value_loss"], torch.tensor(0.5))
     assert torch.isclose(clipped["value_loss"], torch.tensor(3.125))
+
+
+def test_the_bound_loss_charges_only_the_means_beyond_the_action_bounds():
+    z = torch.zeros(3)
+    # Means (N = 3, K = 2): inside, on the bound, and 0.5 and 0.76 beyond it.
+    mean = torch.tensor([[0.3, -0.9], [1.0, -1.0], [1.5, -1.76]], requires_grad=True)
+    out = ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0, 0.5, mean, 2.0)
+    expected = (0.5**2 + 0.76**2) / 3
+    assert abs(float(out["bound_loss"]) - expected) < 1e-6
+    assert abs(float(out["loss"]) - 2.0 * expected) < 1e-6
+    out["loss"].backward()
+    # d/dμ of 2·(|μ| − 1)²/3 beyond the bound pulls the mean back toward it; zero inside.
+    grad = mean.grad
+    assert grad[0].abs().max() == 0 and grad[1].abs().max() == 0
+    assert abs(float(grad[2, 0]) - 2.0 * 2 * 0.5 / 3) < 1e-6
+    assert abs(float(grad[2, 1]) + 2.0 * 2 * 0.76 / 3) < 1e-6
+    # Off by default: no means, no term.
+    assert float(ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0)["bound_loss"]) == 0.0

@@ -56,13 +56,17 @@ def ppo_losses(
     value_clip: float | None,
     entropy_coef: float,
     value_coef: float = 0.5,
+    mean: torch.Tensor | None = None,
+    bound_coef: float = 0.0,
 ) -> dict[str, torch.Tensor]:
     """The clipped surrogate objective, the (optionally clipped) value loss and the entropy
     bonus, and diagnostics.
 
     policy loss = −E[min(ρ·A, clip(ρ, 1 − ε, 1 + ε)·A)], ρ = exp(log π − log π_old);
     value loss = ½·E[max((V − R)², (V_old + clip(V − V_old, ±ε_v) − R)²)] (or without the
-    clip); total = policy + value_coef·value − entropy_coef·entropy.
+    clip); bound loss = E[Σ_k max(|μ_k| − 1, 0)²] over the action means `mean` (N, K), 0
+    without them; total = policy + value_coef·value − entropy_coef·entropy +
+    bound_coef·bound.
     """
     ratio = torch.exp(new_log_prob - old_log_prob)
     unclipped = ratio * advantages
@@ -74,7 +78,8 @@ def ppo_losses(
         value_error = torch.max(value_error, (v_clipped - returns) ** 2)
     value = 0.5 * value_error.mean()
     ent = entropy.mean()
-    total = policy + value_coef * value - entropy_coef * ent
+    bound = torch.zeros(()) if mean is None else (torch.relu(mean.abs() - 1.0) ** 2).sum(-1).mean()
+    total = policy + value_coef * value - entropy_coef * ent + bound_coef * bound
     with torch.no_grad():
         log_ratio = new_log_prob - old_log_prob
         approx_kl = ((ratio - 1.0) - log_ratio).mean()
@@ -84,6 +89,7 @@ def ppo_losses(
         "policy_loss": policy,
         "value_loss": value,
         "entropy": ent,
+        "bound_loss": bound,
         "approx_kl": approx_kl,
         "clip_fraction": clip_fraction,
     }

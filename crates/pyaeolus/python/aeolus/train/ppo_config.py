@@ -57,6 +57,12 @@ class PPOConfig:
     network. Why: under the entropy bonus the actions' spread keeps growing once most
     samples saturate at the action bounds (where a wider spread no longer changes what is
     done, so nothing pulls it back); a fine-tuning run starts from the narrower spread."""
+    bound_coef: float = 0.0
+    """Weight of a penalty on the policy's mean action beyond the action bounds:
+    bound_coef·E[Σ max(|μ| − 1, 0)²] added to the loss. 0: off. Why: the controller clips
+    actions to [−1, 1], so a mean beyond a bound has most of its samples clipped to the
+    same action, and the surrogate has almost nothing to pull it back with (issue 17: a
+    start-of-case mean yaw of −1.76 that four fine-tuning stages left alone)."""
     checkpoint_every: int = 10
     """Updates between checkpoints (and policy exports)."""
     checkpoint_minutes: float = 5.0

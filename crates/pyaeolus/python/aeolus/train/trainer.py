@@ -209,6 +209,8 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
                 config.value_clip,
                 config.entropy_coef,
                 config.value_coef,
+                dist.mean,
+                config.bound_coef,
             )
             optimiser.zero_grad()
             losses["loss"].backward()
