@@ -104,10 +104,7 @@ fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
     assert_eq!(images.len(), 3);
     for (k, image) in images.iter().enumerate() {
         let file = out.join(image["file_name"].as_str().unwrap());
-        let decoder =
-            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(file).unwrap()));
-        let info = decoder.read_info().unwrap().info().clone();
-        assert_eq!((info.width, info.height), (320, 240));
+        assert_eq!(png_size(&file), (320, 240));
         assert!((image["sim_time_s"].as_f64().unwrap() - k as f64).abs() < 1e-9);
     }
     assert_eq!(coco["categories"][0]["name"], "boat");
