@@ -10,14 +10,16 @@ import aeolus  # noqa: E402
 from aeolus.train import ActorCritic, RunningMeanStd, export_policy, load_policy  # noqa: E402
 
 
-def test_rust_and_pytorch_agree_on_the_actions(tmp_path):
+@pytest.mark.parametrize("squash", ["clip", "tanh"])
+def test_rust_and_pytorch_agree_on_the_actions(tmp_path, squash):
     torch.manual_seed(3)
     env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False)
     obs_size = env.single_observation_space.shape[0]
-    model = ActorCritic(obs_size, 2, [64, 32])
-    # Larger last-layer weights than the initialisation, so the actions are not all ~0.
+    model = ActorCritic(obs_size, 2, [64, 32], squash)
+    # Larger last-layer weights than the initialisation, so the actions are not all ~0
+    # and some outputs lie beyond ±1 (where tanh and the clip differ).
     with torch.no_grad():
-        model.actor[-1].weight.normal_(0.0, 0.3)
+        model.actor[-1].weight.normal_(0.0, 1.0)
     rms = RunningMeanStd(obs_size)
     rng = np.random.default_rng(0)
     rms.update(rng.normal(0.5, 2.0, size=(500, obs_size)))
@@ -29,8 +31,14 @@ def test_rust_and_pytorch_agree_on_the_actions(tmp_path):
     got = aeolus.Policy(str(path)).act(obs)
     assert np.abs(got - expected).max() <= 1e-5
     assert np.abs(expected).max() > 0.1  # not a trivially zero policy
+    with torch.no_grad():
+        out = model.actor(torch.from_numpy(rms.normalise(obs))).double().numpy()
+    assert np.abs(out).max() > 1.5
+    squashed = np.tanh(out) if squash == "tanh" else np.clip(out, -1.0, 1.0)
+    assert np.abs(got - squashed).max() <= 1e-5
     # And the file loads back into PyTorch as the same actor.
     back, back_rms = load_policy(path)
+    assert back.squash == squash
     with torch.no_grad():
         again = back.act(torch.from_numpy(back_rms.normalise(obs))).double().numpy()
     assert np.abs(again - expected).max() <= 1e-5

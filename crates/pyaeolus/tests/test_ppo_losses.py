@@ -65,9 +65,9 @@ def test_the_bound_loss_charges_only_the_means_beyond_the_action_bounds():
     # Means (N = 3, K = 2): inside, on the bound, and 0.5 and 0.76 beyond it.
     mean = torch.tensor([[0.3, -0.9], [1.0, -1.0], [1.5, -1.76]], requires_grad=True)
     out = ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0, 0.5, mean, 2.0)
-    expected = (0.5**2 + 0.76**2) / 3
+    expected = 2.0 * (0.5**2 + 0.76**2) / 3
     assert abs(float(out["bound_loss"]) - expected) < 1e-6
-    assert abs(float(out["loss"]) - 2.0 * expected) < 1e-6
+    assert abs(float(out["loss"]) - expected) < 1e-6
     out["loss"].backward()
     # d/dμ of 2·(|μ| − 1)²/3 beyond the bound pulls the mean back toward it; zero inside.
     grad = mean.grad
@@ -76,3 +76,18 @@ def test_the_bound_loss_charges_only_the_means_beyond_the_action_bounds():
     assert abs(float(grad[2, 1]) + 2.0 * 2 * 0.76 / 3) < 1e-6
     # Off by default: no means, no term.
     assert float(ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0)["bound_loss"]) == 0.0
+
+
+def test_a_bound_weight_per_action_charges_each_action_by_its_own():
+    z = torch.zeros(2)
+    # [thrust, yaw] means: the thrust 3 beyond its bound, the yaw 0.76 beyond.
+    mean = torch.tensor([[4.0, -1.76], [0.5, 0.2]], requires_grad=True)
+    yaw_only = ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0, 0.5, mean, [0.0, 1.0])
+    # Only the yaw's excess counts: 0.76² over the two samples.
+    assert abs(float(yaw_only["bound_loss"]) - 0.76**2 / 2) < 1e-6
+    yaw_only["loss"].backward()
+    grad = mean.grad
+    assert float(grad[0, 0]) == 0.0 and grad[1].abs().max() == 0
+    assert abs(float(grad[0, 1]) + 2 * 0.76 / 2) < 1e-6
+    both = ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0, 0.5, mean.detach(), [0.5, 2.0])
+    assert abs(float(both["bound_loss"]) - (0.5 * 9.0 + 2.0 * 0.76**2) / 2) < 1e-6

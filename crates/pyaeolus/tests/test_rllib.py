@@ -87,7 +87,7 @@ def test_fine_tuning_starts_from_the_shipped_policy(cluster):
     text, base = aeolus.load_config({**layout, **TINY})
     env_config = {"config": with_compact_sea(text), "base": base}
     model, rms = initial_network(PPOConfig(init="builtin:colav"), shipped.observation_length)
-    ppo = PPOConfig(hidden=model.hidden, buffer_size=100, batch_size=50)
+    ppo = PPOConfig(hidden=model.hidden, squash=model.squash, buffer_size=100, batch_size=50)
     algo = ar.rllib_config(ppo, env_config, ar.Cluster(num_env_runners=1, restart_failed_runners=False)).build_algo()
     ar.start_from(algo, model, rms)
     env = ar.AeolusMultiAgentEnv(env_config)
@@ -103,7 +103,10 @@ def test_fine_tuning_starts_from_the_shipped_policy(cluster):
     assert np.abs(remote - shipped(obs)).max() <= 1e-5
     assert np.abs(remote).max() > 0.1
     with pytest.raises(ValueError, match="net.actor.0.weight"):
-        ar.start_from(algo, ActorCritic(obs.shape[1], 2, [8]), rms)
+        ar.start_from(algo, ActorCritic(obs.shape[1], 2, [8], model.squash), rms)
+    other = "clip" if model.squash == "tanh" else "tanh"
+    with pytest.raises(ValueError, match="squash"):
+        ar.start_from(algo, ActorCritic(obs.shape[1], 2, model.hidden, other), rms)
     algo.stop()
 
 

@@ -281,6 +281,62 @@ def test_init_log_std_sets_the_spread_and_leaves_the_mean_as_loaded():
     assert e.value.key == "init_log_std"
 
 
+def test_squash_tanh_keeps_the_loaded_actor_and_puts_its_mean_inside_the_bounds(tmp_path):
+    from aeolus.train import export_policy
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import initial_network
+
+    clip, _ = initial_network(PPOConfig(init="builtin:colav", squash="clip"), 296)
+    tanh, rms = initial_network(PPOConfig(init="builtin:colav", squash="tanh"), 296)
+    assert (clip.squash, tanh.squash) == ("clip", "tanh")
+    # Unset, the squash is the loaded network's (a fresh one's: clip).
+    export_policy(tanh, rms, tmp_path / "tanh.safetensors")
+    again, _ = initial_network(PPOConfig(init=str(tmp_path / "tanh.safetensors")), 296)
+    assert again.squash == "tanh"
+    assert initial_network(PPOConfig(hidden=[8]), 10)[0].squash == "clip"
+    x = torch.randn(64, 296) * 3
+    with torch.no_grad():
+        out = clip.actor(x)
+        assert torch.equal(out, tanh.actor(x))  # the same weights
+        assert torch.equal(clip.mean(x), out)
+        assert torch.allclose(tanh.mean(x), torch.tanh(out))
+        assert tanh.mean(x).abs().max() <= 1.0 < out.abs().max()
+        assert (tanh.mean(x) - out.clamp(-1.0, 1.0)).abs().max() > 0.01
+    with pytest.raises(aeolus.ConfigError, match="squash") as e:
+        initial_network(PPOConfig(hidden=[8], squash="sigmoid"), 10)
+    assert e.value.key == "squash"
+
+
+def test_a_tanh_run_resumes_and_exports_as_tanh(tmp_path):
+    from safetensors import safe_open
+
+    from aeolus.train.cli import main
+
+    scene = 'grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n'
+    tanh, plain = tmp_path / "tanh.toml", tmp_path / "plain.toml"
+    tanh.write_text(scene + '[ppo]\nsquash = "tanh"\n')
+    plain.write_text(scene)
+    out = tmp_path / "run"
+    args = ["--out", str(out), "--hidden", "8", "--buffer-size", "128", "--batch-size", "64"]
+    assert main(["--config", str(tanh), *args, "--total-steps", "128"]) == 0
+    # Resumed without the option: the checkpoint's network, squash included.
+    assert main(["--config", str(plain), *args, "--total-steps", "256", "--resume"]) == 0
+    assert torch.load(out / "checkpoint.pt", weights_only=False)["config"]["squash"] == "tanh"
+    with safe_open(str(out / "policy.safetensors"), framework="pt") as f:
+        assert f.metadata()["squash"] == "tanh"
+
+
+def test_bound_coef_is_one_weight_for_every_action_or_one_per_action_and_bad_ones_are_named():
+    from aeolus.train.trainer import bound_weights
+
+    assert bound_weights(0.5) == [0.5, 0.5]
+    assert bound_weights([0.0, 1.0]) == [0.0, 1.0]
+    for bad in (-1.0, float("nan"), [1.0], [0.0, 1.0, 2.0], ["a", 1.0], True):
+        with pytest.raises(aeolus.ConfigError, match="bound_coef") as e:
+            bound_weights(bad)
+        assert e.value.key == "bound_coef"
+
+
 def test_the_learning_curves_are_drawn_from_the_tensorboard_logs(tmp_path):
     pytest.importorskip("PIL")
     from PIL import Image

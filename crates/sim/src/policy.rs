@@ -112,15 +112,29 @@ struct Linear {
     outputs: usize,
 }
 
+/// How the network's output becomes the Gaussian's mean: the file's `squash` metadata.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Squash {
+    /// The output is the mean (`clip`, and every file without the key): the controller
+    /// clips it to [−1, 1].
+    #[default]
+    Clip,
+    /// The mean is tanh of the output (`tanh`), inside the action bounds.
+    Tanh,
+}
+
 /// An exported actor: linear layers with SiLU between them, the normalisation
-/// (obs − mean)/√(var + 1e-8) clipped to ±obs_clip in front, and the mean action clipped to
-/// [−1, 1] behind (the deterministic action of the Gaussian policy).
+/// (obs − mean)/√(var + 1e-8) clipped to ±obs_clip in front, and behind, the mean action
+/// (the output, or its tanh: [`Squash`]) clipped to [−1, 1] (the deterministic action of
+/// the Gaussian policy).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Policy {
     layers: Vec<Linear>,
     obs_mean: Vec<f32>,
     obs_var: Vec<f32>,
     obs_clip: f32,
+    /// How the last layer's output becomes the mean action.
+    pub squash: Squash,
     /// The observation layout version it was trained on.
     pub layout_version: u32,
     /// The sensors and decision period it was trained with.
@@ -258,6 +272,16 @@ impl Policy {
         let obs_clip: f32 = get("obs_clip")?
             .parse()
             .map_err(|e| bad!(name, "obs_clip: {e}"))?;
+        let squash = match meta.get("squash").map(String::as_str) {
+            None | Some("clip") => Squash::Clip,
+            Some("tanh") => Squash::Tanh,
+            Some(other) => {
+                return Err(bad!(
+                    name,
+                    "metadata `squash` = `{other}`: allowed `clip` or `tanh`"
+                ));
+            }
+        };
         let count: usize = get("layers")?
             .parse()
             .map_err(|e| bad!(name, "layers: {e}"))?;
@@ -296,6 +320,7 @@ impl Policy {
             obs_mean,
             obs_var,
             obs_clip,
+            squash,
             layout_version,
             sensors,
             scene,
@@ -331,6 +356,11 @@ impl Policy {
                 }
             }
             x = y;
+        }
+        if self.squash == Squash::Tanh {
+            for v in &mut x {
+                *v = v.tanh();
+            }
         }
         [
             f64::from(x[0].clamp(-1.0, 1.0)),

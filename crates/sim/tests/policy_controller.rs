@@ -24,6 +24,17 @@ fn steering_policy(version: u32) -> Vec<u8> {
 
 /// [`steering_policy`] at `thrust`, for `rays` sonar rays, with `scene` metadata.
 fn steering_policy_with(version: u32, thrust: f32, rays: usize, scene: Option<String>) -> Vec<u8> {
+    let extra = scene.map(|s| ("scene".to_string(), s));
+    steering_policy_meta(version, thrust, rays, extra.into_iter().collect())
+}
+
+/// [`steering_policy_with`], with the metadata `extra` besides the required keys.
+fn steering_policy_meta(
+    version: u32,
+    thrust: f32,
+    rays: usize,
+    extra: Vec<(String, String)>,
+) -> Vec<u8> {
     let len = ObservationLayout::new(rays, &ObservationSpec::default()).len;
     let a = 0.5f32;
     let mut w0 = vec![0.0f32; 2 * len];
@@ -55,7 +66,7 @@ fn steering_policy_with(version: u32, thrust: f32, rays: usize, scene: Option<St
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
-    .chain(scene.map(|s| ("scene".to_string(), s)))
+    .chain(extra)
     .collect();
     safetensors::tensor::serialize(views, Some(meta)).unwrap()
 }
@@ -95,6 +106,36 @@ fn the_hand_built_policy_computes_its_closed_form() {
             "{beta}: {yaw}"
         );
     }
+}
+
+#[test]
+fn a_tanh_squashed_policy_takes_the_tanh_of_its_output_and_an_unknown_squash_is_named() {
+    let squashed = |how: &str| {
+        let extra = vec![("squash".to_string(), how.to_string())];
+        Policy::from_bytes(
+            &steering_policy_meta(LAYOUT_VERSION, 0.7, 50, extra),
+            "steer",
+        )
+    };
+    let p = squashed("tanh").unwrap();
+    let mut obs = vec![0.0f32; p.observation_length()];
+    for beta in [-0.5f32, -0.1, 0.0, 0.05, 0.2] {
+        obs[1] = beta;
+        let [thrust, yaw] = p.act(&obs);
+        assert!((thrust - 0.7f64.tanh()).abs() < 1e-6);
+        // tanh(4β): inside the bounds, where the clip would have cut −2 and 0.8 alike.
+        assert!(
+            (yaw - f64::from(4.0 * beta).tanh()).abs() < 1e-5,
+            "{beta}: {yaw}"
+        );
+    }
+    // `clip` is what a file without the key does.
+    let clip = squashed("clip").unwrap();
+    let plain = Policy::from_bytes(&steering_policy(LAYOUT_VERSION), "steer").unwrap();
+    obs[1] = -0.4;
+    assert_eq!(clip.act(&obs), plain.act(&obs));
+    let err = squashed("sigmoid").unwrap_err().to_string();
+    assert!(err.contains("squash") && err.contains("tanh"), "{err}");
 }
 
 #[test]

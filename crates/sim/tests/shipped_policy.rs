@@ -6,7 +6,7 @@ use std::path::Path;
 
 use aeolus_sim::eval::suite::SuiteSpec;
 use aeolus_sim::eval::{EvalOptions, evaluate, own_controller};
-use aeolus_sim::policy::{Policy, builtin_policies};
+use aeolus_sim::policy::{Policy, Squash, builtin_policies};
 use aeolus_sim::task::LAYOUT_VERSION;
 use aeolus_sim::training::TrainingSpec;
 
@@ -21,14 +21,22 @@ fn the_shipped_policy_loads_and_records_how_it_was_trained() {
     assert_eq!(p.layout_version, LAYOUT_VERSION);
     assert_eq!(p.observation_length(), p.sensors.layout().len);
     // Trained on the paper's 4 × 4 areas with the encounter waypoints, the COLREG shaping
-    // with its clearance and apparent-action terms, two traffic vessels an area, and the
-    // own-motion observation (`assets/training/own_motion/apparent.toml`, from
-    // `clearance.toml`'s checkpoint).
+    // with its clearance, apparent-action and stand-on terms, two traffic vessels an area,
+    // the own-motion observation and a tanh-squashed mean
+    // (`assets/training/own_motion/stand_on.toml`, from `apparent.toml`'s checkpoint).
     let scene: TrainingSpec = serde_json::from_str(p.scene.as_deref().unwrap()).unwrap();
     assert_eq!((scene.grid, scene.area_size), (4, 500.0));
     assert!(scene.encounters > 0.0 && scene.rewards.colreg.weight > 0.0);
     assert!(scene.rewards.colreg.clearance_weight > 0.0 && scene.agents_per_area == 4);
     assert!(scene.rewards.colreg.apparent_weight > 0.0);
+    assert!(
+        scene
+            .rewards
+            .colreg
+            .stand_on_weight
+            .is_some_and(|w| w > 0.0)
+    );
+    assert_eq!(p.squash, Squash::Tanh);
     assert!(scene.observation.own_motion && scene.observation.track_range);
     assert!(p.ppo.as_deref().unwrap().contains("learning_rate"));
 }

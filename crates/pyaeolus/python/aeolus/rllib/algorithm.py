@@ -131,7 +131,10 @@ def rllib_config(
         .rl_module(
             rl_module_spec=MultiRLModuleSpec(
                 rl_module_specs={
-                    MODULE: RLModuleSpec(module_class=AeolusPPOModule, model_config={"hidden": list(ppo.hidden)})
+                    MODULE: RLModuleSpec(
+                        module_class=AeolusPPOModule,
+                        model_config={"hidden": list(ppo.hidden), "squash": ppo.squash or "clip"},
+                    )
                 }
             )
         )
@@ -202,8 +205,11 @@ def start_from(algo, model: ActorCritic, rms: RunningMeanStd) -> None:
     """Puts `model`'s weights (actor, critic, log-std) in the learner's module and every
     runner's, and `rms` in every runner's normalisation: fine-tuning, as `aeolus.train`'s
     `init` (`aeolus.train.trainer.initial_network` reads one). The optimiser starts
-    afresh. The module must have the model's shape (`rllib_config` with its hidden
-    sizes)."""
+    afresh. The module must have the model's shape and squash (`rllib_config` with its
+    hidden sizes and squash)."""
+    squash = policy_module(algo).net.squash
+    if squash != model.squash:
+        raise ValueError(f"the model's squash is {model.squash!r}: the module's is {squash!r}")
     weights = algo.learner_group.get_weights()
     module = dict(weights[MODULE])
     for key, value in model.state_dict().items():

@@ -21,8 +21,9 @@ __all__ = ["AeolusPPOModule", "deterministic_actions"]
 class AeolusPPOModule(TorchRLModule, ValueFunctionAPI):
     """The policy and value networks of `aeolus.train.ActorCritic` (`self.net`).
 
-    `model_config`: `hidden` (the hidden layer sizes, default [128, 128]). The action
-    distribution is a diagonal Gaussian of mean `net.actor(obs)` and std `exp(log_std)`;
+    `model_config`: `hidden` (the hidden layer sizes, default [128, 128]) and `squash`
+    (`ActorCritic`'s, default "clip"). The action
+    distribution is a diagonal Gaussian of mean `net.mean(obs)` and std `exp(log_std)`;
     its inputs are [mean, log_std] (RLlib's `TorchDiagGaussian`), its deterministic
     action (evaluation, `forward_inference`) the mean, which the env clips to [−1, 1] as
     the native controller clamps it.
@@ -35,11 +36,11 @@ class AeolusPPOModule(TorchRLModule, ValueFunctionAPI):
         assert actions is not None
         config = self.model_config if isinstance(self.model_config, dict) else {}
         hidden = list(config.get("hidden", [128, 128]))
-        self.net = ActorCritic(int(shape[0]), int(actions[0]), hidden)
+        self.net = ActorCritic(int(shape[0]), int(actions[0]), hidden, str(config.get("squash", "clip")))
         self.action_dist_cls = TorchDiagGaussian
 
     def _forward(self, batch: dict[str, Any], **kwargs: Any) -> dict[str, Any]:
-        mean = self.net.actor(batch[Columns.OBS])
+        mean = self.net.mean(batch[Columns.OBS])
         log_std = self.net.log_std.expand_as(mean)
         return {Columns.ACTION_DIST_INPUTS: torch.cat([mean, log_std], dim=-1)}
 

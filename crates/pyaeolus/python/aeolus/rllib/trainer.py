@@ -117,10 +117,10 @@ def train(
     resuming = bool(resume and checkpoint and os.path.exists(os.path.join(checkpoint, _PROGRESS)))
     start = None
     if ppo.init is not None and not resuming:
-        # Fine-tuning: the network of `init`, whose hidden sizes replace `hidden` (a
-        # resumed run's checkpoint holds its network already).
+        # Fine-tuning: the network of `init`, whose hidden sizes and squash replace
+        # `hidden` and `squash` (a resumed run's checkpoint holds its network already).
         start = initial_network(ppo, obs_size)
-        ppo = dataclasses.replace(ppo, hidden=list(start[0].hidden))
+        ppo = dataclasses.replace(ppo, hidden=list(start[0].hidden), squash=start[0].squash)
     algo = rllib_config(ppo, env_config, cluster, learners=learners).build_algo()
     if start is not None:
         start_from(algo, *start)

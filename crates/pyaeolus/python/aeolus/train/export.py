@@ -27,7 +27,8 @@ def export_policy(
     """Writes `layer.{k}.weight` / `layer.{k}.bias` for every linear layer of the actor (in
     order; SiLU between them), `obs_mean`, `obs_var` and the policy's `log_std` (float32;
     the last for fine-tuning, the deterministic controller ignores it), with metadata
-    `format = aeolus-mlp-v1`, `activation = silu`, `layout_version`, `obs_clip` and, when
+    `format = aeolus-mlp-v1`, `activation = silu`, `squash` (`clip` or `tanh`: how the last
+    layer's output becomes the mean action), `layout_version`, `obs_clip` and, when
     given, `scene` (the training scene's configuration as JSON, whose sonar, radar,
     observation and decision period the native policy controller adopts) and `ppo` (the
     hyperparameters as JSON)."""
@@ -43,6 +44,7 @@ def export_policy(
         "format": "aeolus-mlp-v1",
         "activation": "silu",
         "layers": str(len(linear)),
+        "squash": model.squash,
         "layout_version": str(LAYOUT_VERSION),
         "obs_clip": repr(OBS_CLIP),
     }
@@ -62,7 +64,8 @@ def load_policy(path: str | os.PathLike[str]) -> tuple[ActorCritic, RunningMeanS
     layers = int(meta["layers"])
     weights = [tensors[f"layer.{k}.weight"] for k in range(layers)]
     hidden = [w.shape[0] for w in weights[:-1]]
-    model = ActorCritic(weights[0].shape[1], weights[-1].shape[0], hidden)
+    # Files written before `squash` was recorded are "clip".
+    model = ActorCritic(weights[0].shape[1], weights[-1].shape[0], hidden, meta.get("squash", "clip"))
     linear = [m for m in model.actor if isinstance(m, torch.nn.Linear)]
     with torch.no_grad():
         for k, layer in enumerate(linear):

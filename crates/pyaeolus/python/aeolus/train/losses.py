@@ -3,6 +3,8 @@ GAE: Schulman et al. 2016)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import torch
 
 __all__ = ["gae", "ppo_losses"]
@@ -57,16 +59,16 @@ def ppo_losses(
     entropy_coef: float,
     value_coef: float = 0.5,
     mean: torch.Tensor | None = None,
-    bound_coef: float = 0.0,
+    bound_coef: float | Sequence[float] = 0.0,
 ) -> dict[str, torch.Tensor]:
     """The clipped surrogate objective, the (optionally clipped) value loss and the entropy
     bonus, and diagnostics.
 
     policy loss = −E[min(ρ·A, clip(ρ, 1 − ε, 1 + ε)·A)], ρ = exp(log π − log π_old);
     value loss = ½·E[max((V − R)², (V_old + clip(V − V_old, ±ε_v) − R)²)] (or without the
-    clip); bound loss = E[Σ_k max(|μ_k| − 1, 0)²] over the action means `mean` (N, K), 0
-    without them; total = policy + value_coef·value − entropy_coef·entropy +
-    bound_coef·bound.
+    clip); bound loss = E[Σ_k c_k·max(|μ_k| − 1, 0)²] over the action means `mean` (N, K),
+    c_k = `bound_coef` (one number for every action, or one per action), 0 without means;
+    total = policy + value_coef·value − entropy_coef·entropy + bound.
     """
     ratio = torch.exp(new_log_prob - old_log_prob)
     unclipped = ratio * advantages
@@ -78,8 +80,12 @@ def ppo_losses(
         value_error = torch.max(value_error, (v_clipped - returns) ** 2)
     value = 0.5 * value_error.mean()
     ent = entropy.mean()
-    bound = torch.zeros(()) if mean is None else (torch.relu(mean.abs() - 1.0) ** 2).sum(-1).mean()
-    total = policy + value_coef * value - entropy_coef * ent + bound_coef * bound
+    if mean is None:
+        bound = torch.zeros(())
+    else:
+        weight = torch.as_tensor(bound_coef, dtype=mean.dtype)
+        bound = (weight * torch.relu(mean.abs() - 1.0) ** 2).sum(-1).mean()
+    total = policy + value_coef * value - entropy_coef * ent + bound
     with torch.no_grad():
         log_ratio = new_log_prob - old_log_prob
         approx_kl = ((ratio - 1.0) - log_ratio).mean()

@@ -55,12 +55,21 @@ def mlp(inputs: int, hidden: list[int], outputs: int) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
+#: How the actor's output becomes the Gaussian's mean (`PPOConfig.squash`): itself, clipped
+#: to the bounds where actions are taken, or its tanh.
+SQUASHES = ("clip", "tanh")
+
+
 class ActorCritic(nn.Module):
     """A Gaussian policy (mean from an MLP, state-independent log-std) and a value MLP,
-    separate networks of the same hidden sizes with SiLU (Swish) activations."""
+    separate networks of the same hidden sizes with SiLU (Swish) activations; `squash`
+    ("clip" or "tanh", see `mean`) says how the actor's output becomes the mean."""
 
-    def __init__(self, observations: int, actions: int, hidden: list[int]) -> None:
+    def __init__(self, observations: int, actions: int, hidden: list[int], squash: str = "clip") -> None:
         super().__init__()
+        if squash not in SQUASHES:
+            raise ValueError(f"squash {squash!r}: allowed one of {SQUASHES}")
+        self.squash = squash
         self.hidden = list(hidden)
         self.actor = mlp(observations, hidden, actions)
         self.critic = mlp(observations, hidden, 1)
@@ -72,12 +81,22 @@ class ActorCritic(nn.Module):
             nn.init.orthogonal_(last.weight, gain=gain)
             nn.init.zeros_(last.bias)
 
+    def mean(self, obs: torch.Tensor) -> torch.Tensor:
+        """The Gaussian's mean: the actor's output ("clip"), or its tanh ("tanh"). Why tanh:
+        the actions are clipped to [−1, 1] where they are taken, so that a mean beyond a
+        bound has most of its samples clipped to the same action and the surrogate almost
+        no gradient to bring it back; a tanh mean stays inside, and the samples around it
+        still differ. (The samples are not squashed: the log-probabilities stay those of a
+        Gaussian, as with "clip".)"""
+        out = self.actor(obs)
+        return torch.tanh(out) if self.squash == "tanh" else out
+
     def distribution(self, obs: torch.Tensor) -> torch.distributions.Normal:
-        return torch.distributions.Normal(self.actor(obs), self.log_std.exp())
+        return torch.distributions.Normal(self.mean(obs), self.log_std.exp())
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         return self.critic(obs).squeeze(-1)
 
     def act(self, obs: torch.Tensor) -> torch.Tensor:
         """The deterministic action the exported policy takes: the mean, clipped to [−1, 1]."""
-        return torch.clamp(self.actor(obs), -1.0, 1.0)
+        return torch.clamp(self.mean(obs), -1.0, 1.0)

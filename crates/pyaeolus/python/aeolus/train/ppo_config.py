@@ -57,12 +57,23 @@ class PPOConfig:
     network. Why: under the entropy bonus the actions' spread keeps growing once most
     samples saturate at the action bounds (where a wider spread no longer changes what is
     done, so nothing pulls it back); a fine-tuning run starts from the narrower spread."""
-    bound_coef: float = 0.0
+    bound_coef: float | list[float] = 0.0
     """Weight of a penalty on the policy's mean action beyond the action bounds:
-    bound_coef·E[Σ max(|μ| − 1, 0)²] added to the loss. 0: off. Why: the controller clips
+    E[Σ_k c_k·max(|μ_k| − 1, 0)²] added to the loss, c = bound_coef for every action or
+    [c_thrust, c_yaw] one per action. 0: off. Why: the controller clips
     actions to [−1, 1], so a mean beyond a bound has most of its samples clipped to the
     same action, and the surrogate has almost nothing to pull it back with (issue 17: a
     start-of-case mean yaw of −1.76 that four fine-tuning stages left alone)."""
+    squash: str | None = None
+    """How the actor's output becomes the Gaussian's mean: "clip" (the output itself, the
+    actions clipped to [−1, 1] where they are taken; the paper's policy) or "tanh" (its
+    tanh, inside the bounds; the samples around it are still clipped). None: as `init`
+    (or `--resume`'s checkpoint) has it, "clip" for a fresh network. Set with `init`, it
+    converts the loaded network: a "clip" network fine-tuned as "tanh" keeps its
+    saturated outputs (tanh(4) = 0.999) and shrinks the others (tanh(0.5) = 0.46).
+    Recorded in the exported file (`squash`), which the native controller follows. Why:
+    see `bound_coef`; tanh keeps the mean where samples differ without a loss term of
+    its own."""
     checkpoint_every: int = 10
     """Updates between checkpoints (and policy exports)."""
     checkpoint_minutes: float = 5.0

@@ -19,7 +19,7 @@ from ..vector import VecEnv
 from .export import export_policy, load_policy
 from .interrupt import DeferredInterrupt
 from .losses import gae, ppo_losses
-from .model import ActorCritic, RunningMeanStd
+from .model import SQUASHES, ActorCritic, RunningMeanStd
 from .ppo_config import PPOConfig
 
 __all__ = ["PPOConfig", "initial_network", "train"]
@@ -109,6 +109,25 @@ def traffic_mask(agents_per_area: int, agents: int, traffic: int) -> np.ndarray:
     return np.arange(agents) % agents_per_area >= agents_per_area - traffic
 
 
+def bound_weights(bound_coef: Any, actions: int = 2) -> list[float]:
+    """`PPOConfig.bound_coef` as one weight per action ([thrust, yaw]): a number for every
+    action, or a list of `actions` numbers; each finite and ≥ 0, else a `ConfigError`
+    naming `bound_coef`."""
+    weights = list(bound_coef) if isinstance(bound_coef, (list, tuple)) else [bound_coef] * actions
+    ok = len(weights) == actions and all(
+        isinstance(w, (int, float)) and not isinstance(w, bool) and math.isfinite(w) and w >= 0 for w in weights
+    )
+    if not ok:
+        from .._aeolus import ConfigError
+
+        error = ConfigError(
+            f"bound_coef = {bound_coef!r}: allowed a finite number ≥ 0, or a list of {actions} (thrust, yaw)"
+        )
+        error.key = "bound_coef"
+        raise error
+    return [float(w) for w in weights]
+
+
 def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
     """The traffic's helm: steer for the waypoint (yaw ∝ the heading error β, the
     observation's index 1) at `traffic_thrust`, avoiding nobody."""
@@ -178,6 +197,7 @@ def _advantages(buf: _Rollout, model, rms, config: PPOConfig, obs: np.ndarray):
 
 def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig, stop=None) -> dict[str, float]:
     """`epochs` passes of minibatch steps on the clipped objective; the last losses."""
+    bound = bound_weights(config.bound_coef)
     flat = lambda a: a.reshape(a.shape[0] * a.shape[1], *a.shape[2:])  # noqa: E731
     b_obs = torch.from_numpy(flat(buf.obs))
     b_act = torch.from_numpy(flat(buf.act))
@@ -210,7 +230,7 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
                 config.entropy_coef,
                 config.value_coef,
                 dist.mean,
-                config.bound_coef,
+                bound,
             )
             optimiser.zero_grad()
             losses["loss"].backward()
@@ -280,23 +300,29 @@ def _open_run(out: str | None, resume: bool, model, optimiser, rms):
     return writer, steps, updates
 
 
-def _checkpoint_network(out: str | None) -> list[int] | None:
-    """The hidden layer sizes of the network in `out`'s checkpoint, if there is one: a
-    resumed run goes on with that network whatever `--hidden` says."""
+def _checkpoint_network(out: str | None) -> tuple[list[int], str] | None:
+    """The hidden layer sizes and the squash of the network in `out`'s checkpoint, if
+    there is one: a resumed run goes on with that network whatever `--hidden` says."""
     ckpt = os.path.join(out, "checkpoint.pt") if out else None
     if ckpt is None or not os.path.exists(ckpt):
         return None
-    hidden = torch.load(ckpt, weights_only=False).get("config", {}).get("hidden")
-    return [int(h) for h in hidden] if hidden else None
+    saved = torch.load(ckpt, weights_only=False).get("config", {})
+    hidden = saved.get("hidden")
+    return ([int(h) for h in hidden], saved.get("squash") or "clip") if hidden else None
 
 
 def initial_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     """The network and normalisation to start from: `config.init`'s (see `PPOConfig.init`),
     or fresh ones of `config.hidden`, with the log standard deviation
-    `config.init_log_std` where it is set. A policy for another observation length is a
-    `ConfigError` naming `init`, a log std that is not finite one naming `init_log_std`."""
+    `config.init_log_std` where it is set, and `config.squash`. A policy for another
+    observation length is a `ConfigError` naming `init`, a log std that is not finite one
+    naming `init_log_std`, an unknown squash one naming `squash`."""
     from .._aeolus import ConfigError
 
+    if config.squash is not None and config.squash not in SQUASHES:
+        error = ConfigError(f"squash {config.squash!r}: allowed one of {', '.join(SQUASHES)}")
+        error.key = "squash"
+        raise error
     if config.init_log_std is not None and not math.isfinite(config.init_log_std):
         error = ConfigError(f"init_log_std {config.init_log_std}: allowed a finite number")
         error.key = "init_log_std"
@@ -310,7 +336,7 @@ def initial_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
 
 def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
     if config.init is None:
-        return ActorCritic(obs_size, 2, config.hidden), RunningMeanStd(obs_size)
+        return ActorCritic(obs_size, 2, config.hidden, config.squash or "clip"), RunningMeanStd(obs_size)
     from .._aeolus import ConfigError
     from ..policy import policy_file
 
@@ -318,12 +344,14 @@ def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
     if path.endswith(".pt"):
         state = torch.load(path, weights_only=False)
         hidden = list(state["config"]["hidden"])
-        model = ActorCritic(int(state["model"]["actor.0.weight"].shape[1]), 2, hidden)
+        squash = config.squash or state["config"].get("squash") or "clip"
+        model = ActorCritic(int(state["model"]["actor.0.weight"].shape[1]), 2, hidden, squash)
         model.load_state_dict(state["model"])
         rms = RunningMeanStd(int(state["model"]["actor.0.weight"].shape[1]))
         rms.load_state_dict(state["rms"])
     else:
         model, rms = load_policy(path)
+        model.squash = config.squash or model.squash
     inputs = len(rms.mean)
     if inputs != obs_size:
         error = ConfigError(f"init `{config.init}` takes {inputs} observations; this scene gives {obs_size}")
@@ -368,6 +396,7 @@ def train(
     `policy.safetensors` under `out` when given. Returns the final model, normalisation and
     a history of per-update statistics."""
     torch.manual_seed(config.seed)
+    bound_weights(config.bound_coef)
     if config.threads:
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()
@@ -380,11 +409,12 @@ def train(
     obs_size = shape[0]
     resumed = _checkpoint_network(out) if resume else None
     if resumed is not None:
-        # The checkpoint holds the network: its shape, not the options', and no init.
-        config = dataclasses.replace(config, hidden=resumed, init=None)
+        # The checkpoint holds the network: its shape and squash, not the options', and no
+        # init.
+        config = dataclasses.replace(config, hidden=resumed[0], squash=resumed[1], init=None)
     model, rms = initial_network(config, obs_size)
     if config.init is not None:
-        config = dataclasses.replace(config, hidden=list(model.hidden))
+        config = dataclasses.replace(config, hidden=list(model.hidden), squash=model.squash)
     optimiser = torch.optim.Adam(model.parameters(), lr=config.learning_rate, eps=1e-5)
     scene = env.scene.config_json()
     writer, steps_done, update = _open_run(out, resume, model, optimiser, rms)
