@@ -219,3 +219,21 @@ def test_ppo_on_two_env_runners_exports_what_the_native_controller_runs(cluster,
     assert json.loads(meta["scene"]) == json.loads(result["scene"])
     algo.stop()
 
+
+
+def test_resume_builds_the_checkpoints_network_not_the_options(cluster, tmp_path):
+    # A run begun as a tanh-squashed [16] network goes on as one, whatever the resumed
+    # command's options say (as `aeolus.train --resume` does).
+    from aeolus.rllib.trainer import train
+
+    out = str(tmp_path / "run")
+    one = ar.Cluster(num_env_runners=1, restart_failed_runners=False)
+    first = PPOConfig(hidden=[16], squash="tanh", buffer_size=200, batch_size=100, epochs=1, total_steps=200, seed=1)
+    done = train(first, tiny_env_config(threads=1), out=out, cluster=one)
+    done["algo"].stop()
+    again = PPOConfig(hidden=[32, 32], buffer_size=200, batch_size=100, epochs=1, total_steps=400, seed=1)
+    result = train(again, tiny_env_config(threads=1), out=out, resume=True, cluster=one)
+    net = ar.policy_module(result["algo"]).net
+    assert (list(net.hidden), net.squash) == ([16], "tanh")
+    assert result["history"][0]["steps"] > 200  # it went on from the checkpoint's count
+    result["algo"].stop()

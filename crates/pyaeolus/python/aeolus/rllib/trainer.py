@@ -116,7 +116,15 @@ def train(
     checkpoint = os.path.abspath(os.path.join(out, "rllib")) if out else None
     resuming = bool(resume and checkpoint and os.path.exists(os.path.join(checkpoint, _PROGRESS)))
     start = None
-    if ppo.init is not None and not resuming:
+    if resuming:
+        # The checkpoint holds the network: its shape and squash, not the options' (a run
+        # begun from `init` took them from there).
+        assert checkpoint is not None
+        with open(os.path.join(checkpoint, _PROGRESS)) as f:
+            saved = json.load(f)
+        if "hidden" in saved:
+            ppo = dataclasses.replace(ppo, hidden=[int(h) for h in saved["hidden"]], squash=saved.get("squash"))
+    elif ppo.init is not None:
         # Fine-tuning: the network of `init`, whose hidden sizes and squash replace
         # `hidden` and `squash` (a resumed run's checkpoint holds its network already).
         start = initial_network(ppo, obs_size)
@@ -147,7 +155,10 @@ def train(
         assert out and checkpoint
         algo.save_to_path(checkpoint)
         with open(os.path.join(checkpoint, _PROGRESS), "w") as f:
-            json.dump({"steps": steps_done, "iteration": algo.iteration}, f)
+            json.dump(
+                {"steps": steps_done, "iteration": algo.iteration, "hidden": list(ppo.hidden), "squash": ppo.squash or "clip"},
+                f,
+            )
         export(algo, os.path.join(out, "policy.safetensors"), scene, ppo)
 
     # Ctrl-C (or SIGTERM, SIGHUP) stops after the iteration under way (RLlib's own work
