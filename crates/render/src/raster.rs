@@ -205,6 +205,25 @@ pub struct RenderTimings {
     pub precipitation_s: f64,
 }
 
+impl std::ops::AddAssign for RenderTimings {
+    /// Adds another rasteriser's frames and times (several cameras of one run).
+    fn add_assign(&mut self, b: Self) {
+        self.frames += b.frames;
+        self.geometry_s += b.geometry_s;
+        self.gpu_s += b.gpu_s;
+        self.precipitation_s += b.precipitation_s;
+    }
+}
+
+impl std::iter::Sum for RenderTimings {
+    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Self::default(), |mut all, t| {
+            all += t;
+            all
+        })
+    }
+}
+
 /// A GPU buffer that grows to what a frame needs and is kept for the next.
 struct Growable {
     buffer: Option<wgpu::Buffer>,
@@ -736,4 +755,37 @@ pub fn labels(
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RenderTimings;
+
+    #[test]
+    fn timings_sum_field_by_field() {
+        let a = RenderTimings {
+            frames: 3,
+            geometry_s: 0.5,
+            gpu_s: 1.25,
+            precipitation_s: 0.125,
+        };
+        let b = RenderTimings {
+            frames: 2,
+            geometry_s: 0.25,
+            gpu_s: 0.5,
+            precipitation_s: 0.0,
+        };
+        let all: RenderTimings = [a, b].into_iter().sum();
+        assert_eq!(
+            all,
+            RenderTimings {
+                frames: 5,
+                geometry_s: 0.75,
+                gpu_s: 1.75,
+                precipitation_s: 0.125,
+            }
+        );
+        let none: RenderTimings = std::iter::empty().sum();
+        assert_eq!(none, RenderTimings::default());
+    }
 }

@@ -627,14 +627,7 @@ impl FrameMakers {
 
     /// Where the time of all their frames went.
     pub fn timings(&self) -> aeolus_render::RenderTimings {
-        let mut all = aeolus_render::RenderTimings::default();
-        for t in self.makers.iter().map(FrameMaker::timings) {
-            all.frames += t.frames;
-            all.geometry_s += t.geometry_s;
-            all.gpu_s += t.gpu_s;
-            all.precipitation_s += t.precipitation_s;
-        }
-        all
+        self.makers.iter().map(FrameMaker::timings).sum()
     }
 }
 
