@@ -388,6 +388,12 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
         heading,
         waypoint: (input.to_waypoint != DVec2::ZERO)
             .then(|| input.to_waypoint.y.atan2(input.to_waypoint.x)),
+        land: input
+            .sonar
+            .iter()
+            .filter(|r| r.hit)
+            .map(|r| r.fraction * input.sonar_range)
+            .fold(f64::INFINITY, f64::min),
     };
     let r_c = colreg_shaping(&own, input.tracks, input.encounters, &params.colreg);
     let r_total = r_n + r_s + r_d + r_x + r_c;

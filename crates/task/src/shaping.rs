@@ -56,6 +56,19 @@
 //!   time to collision, not the range, and measured, a policy trained with it passed
 //!   crossing targets at 20-28 m, inside the benchmark's 30 m (issue 17).
 //!
+//! - **Course keeping** (rule 17(a)(i) where no duty is under way yet; `keep_weight`, off
+//!   by default): −min(|ψ − β_wp|/Δψ_keep, 1) per step for the heading's angle off the
+//!   bearing to the waypoint, charged while no give-way encounter is under way, no tracked
+//!   target is inside the late range and no sonar return inside `keep_land_range`. Why:
+//!   measured, the seventh stage's policy begins every leg on a heading 14-27° to
+//!   starboard of its waypoint, with its track slots empty, before any target is seen
+//!   (issue 17): on a training scene where every waypoint is drawn to meet a mate, bearing
+//!   away early pays, and the stand-on term, charged only once a stand-on encounter has
+//!   begun, comes too late to undo a habit formed before it. The navigation reward's
+//!   progress term (eq. 51) is cos θ of the same angle, flat near 0: 14° off costs 3 %
+//!   of it. With this term the heading the policy holds while nothing asks it to
+//!   manoeuvre is the waypoint's, and a give-way turn is begun when the duty arises.
+//!
 //! The situation is classified from the radar track (what the agent senses), with the
 //! target's course over ground as its heading, when the risk of collision arises, and
 //! kept until the encounter ends ([`update_situations`]).
@@ -111,6 +124,14 @@ pub struct ColregShaping {
     /// What a stand-on vessel's change of course is measured from (see the module
     /// documentation). Default `encounter`.
     pub stand_on_reference: StandOnReference,
+    /// Weight w_keep of the course-keeping term per physics step. Default 0: off.
+    pub keep_weight: f64,
+    /// Angle off the waypoint's bearing Δψ_keep at which the course-keeping charge is
+    /// whole, degrees. Default 10 (the benchmark counts 5° as a manoeuvre).
+    pub keep_deg: f64,
+    /// No course-keeping charge while a sonar return lies nearer than this, m, so that the
+    /// term never holds a vessel on a course into land. Default 100.
+    pub keep_land_range: f64,
 }
 
 /// What a stand-on vessel's change of course Δψ is measured from
@@ -146,6 +167,9 @@ impl Default for ColregShaping {
             stand_on_deg: None,
             stand_on_weight: None,
             stand_on_reference: StandOnReference::Encounter,
+            keep_weight: 0.0,
+            keep_deg: 10.0,
+            keep_land_range: 100.0,
         }
     }
 }
@@ -191,15 +215,19 @@ impl ColregShaping {
         if let Some(w) = self.stand_on_weight {
             check(key("stand_on_weight"), w, 0.0, 100.0, "")?;
         }
+        check(key("keep_weight"), self.keep_weight, 0.0, 100.0, "")?;
+        check(key("keep_deg"), self.keep_deg, 0.1, 180.0, " degrees")?;
+        check(key("keep_land_range"), self.keep_land_range, 0.0, 1e5, " m")?;
         Ok(())
     }
 
-    /// Whether any term that reads the encounters under way is on (w_C, w_so or w_app):
-    /// where none is, the scene need not track them.
+    /// Whether any term that reads the encounters under way is on (w_C, w_so, w_app or
+    /// w_keep): where none is, the scene need not track them.
     pub fn reads_encounters(&self) -> bool {
         self.weight != 0.0
             || self.stand_on_weight.unwrap_or(self.weight) != 0.0
             || self.apparent_weight != 0.0
+            || self.keep_weight != 0.0
     }
 
     /// The range within which an encounter in `situation` begins and is kept, m:
@@ -222,6 +250,9 @@ pub struct OwnMotion {
     /// Bearing of its waypoint, rad counterclockwise from east; `None` where it has none
     /// (read only by `stand_on_reference` `either` and `waypoint`).
     pub waypoint: Option<f64>,
+    /// Distance to the nearest sonar return, m; infinite where none (read only by the
+    /// course-keeping term).
+    pub land: f64,
 }
 
 /// One encounter under way, as remembered from when its risk of collision arose.
@@ -366,10 +397,35 @@ pub fn apparent_term(own: &OwnMotion, memory: &EncounterMemory, params: &ColregS
     }
 }
 
+/// The course-keeping term, in [−1, 0]: −min(|ψ − β_wp|/Δψ_keep, 1) for the heading's
+/// angle off the waypoint's bearing, where nothing asks the vessel to manoeuvre: no
+/// give-way encounter under way with a tracked target, no track inside the late range
+/// (rule 17(a)(ii) and (b) let a stand-on vessel act there), no land nearer than
+/// `keep_land_range`; 0 otherwise, and where there is no waypoint.
+pub fn keep_course_term(
+    own: &OwnMotion,
+    tracks: &[Track],
+    encounters: &[EncounterMemory],
+    params: &ColregShaping,
+) -> f64 {
+    let Some(bearing) = own.waypoint else {
+        return 0.0;
+    };
+    let giving_way = encounters.iter().any(|e| {
+        e.situation.role() == Role::GiveWay && tracks.iter().any(|t| t.target == e.target)
+    });
+    let close = tracks.iter().any(|t| t.distance <= params.late_range);
+    if giving_way || close || own.land < params.keep_land_range {
+        return 0.0;
+    }
+    -(wrap(own.heading - bearing).abs().to_degrees() / params.keep_deg).min(1.0)
+}
+
 /// r_C = w_C · Σ over the give-way `encounters` under way (see [`update_situations`]) of
 /// their terms + w_so · Σ over the stand-on ones of theirs (w_so = `stand_on_weight`,
 /// by default w_C) + w_app · Σ over them of their apparent-action terms + w_clear · Σ over the
-/// tracks of their clearance terms; 0 with every weight 0, the paper's reward. An
+/// tracks of their clearance terms + w_keep · the course-keeping term
+/// ([`keep_course_term`]); 0 with every weight 0, the paper's reward. An
 /// encounter whose target is no longer tracked gets no term.
 pub fn colreg_shaping(
     own: &OwnMotion,
@@ -411,6 +467,9 @@ pub fn colreg_shaping(
     if params.clearance_weight != 0.0 {
         let sum: f64 = tracks.iter().map(|t| clearance_term(t, params)).sum();
         r_c += params.clearance_weight * sum;
+    }
+    if params.keep_weight != 0.0 {
+        r_c += params.keep_weight * keep_course_term(own, tracks, encounters, params);
     }
     r_c
 }

@@ -4,11 +4,11 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use aeolus_colreg::Situation;
-use aeolus_sensors::Track;
+use aeolus_sensors::{SonarReturn, Track};
 use aeolus_task::{
     ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, StandOnReference,
-    apparent_term, classify_track, clearance_term, colreg_shaping, shaping_term, stand_on_change,
-    step_reward, update_situations,
+    apparent_term, classify_track, clearance_term, colreg_shaping, keep_course_term, shaping_term,
+    stand_on_change, step_reward, update_situations,
 };
 use glam::DVec2;
 
@@ -18,6 +18,7 @@ fn own(heading: f64, speed: f64) -> OwnMotion {
         velocity: DVec2::from_angle(heading) * speed,
         heading,
         waypoint: None,
+        land: f64::INFINITY,
     }
 }
 
@@ -477,6 +478,99 @@ fn the_give_way_vessel_is_paid_for_a_held_turn_to_starboard_up_to_the_apparent_a
 }
 
 #[test]
+fn the_course_keeping_term_charges_the_angle_off_the_waypoint_where_no_duty_is_under_way() {
+    let deg = f64::to_radians;
+    let p = ColregShaping {
+        keep_weight: 0.4,
+        keep_deg: 10.0,
+        late_range: 80.0,
+        keep_land_range: 100.0,
+        ..ColregShaping::default()
+    };
+    // Waypoint due north; heading 5° to starboard of it is half the whole charge, 30°
+    // all of it (capped), on the waypoint nothing; to port as to starboard.
+    let heading = |off_deg: f64| OwnMotion {
+        waypoint: Some(FRAC_PI_2),
+        ..own(FRAC_PI_2 - deg(off_deg), 5.0)
+    };
+    let keep =
+        |o: &OwnMotion, tracks: &[Track], e: &[EncounterMemory]| keep_course_term(o, tracks, e, &p);
+    assert!((keep(&heading(5.0), &[], &[]) + 0.5).abs() < 1e-12);
+    assert_eq!(keep(&heading(30.0), &[], &[]), -1.0);
+    assert_eq!(keep(&heading(0.0), &[], &[]), 0.0);
+    assert!((keep(&heading(-5.0), &[], &[]) + 0.5).abs() < 1e-12);
+    // Across the ±180° cut: heading 175°, waypoint bearing −175°, 10° apart: whole.
+    let cut = OwnMotion {
+        waypoint: Some(deg(-175.0)),
+        ..own(deg(175.0), 5.0)
+    };
+    assert!((keep(&cut, &[], &[]) + 1.0).abs() < 1e-12);
+    // No waypoint, no term.
+    assert_eq!(keep(&own(FRAC_PI_2, 5.0), &[], &[]), 0.0);
+    // A give-way encounter under way with a tracked target lifts it (the turn is owed);
+    // a stand-on one does not (rule 17(a)(i): keep the course); a give-way memory whose
+    // target is no longer tracked does not either.
+    let off = heading(20.0);
+    let far = track(&off, DVec2::new(150.0, 150.0), DVec2::new(-5.0, 0.0));
+    let give_way = [memory(Situation::CrossingGiveWay)];
+    let stand_on = [memory(Situation::CrossingStandOn)];
+    assert_eq!(keep(&off, &[far], &give_way), 0.0);
+    assert_eq!(keep(&off, &[far], &stand_on), -1.0);
+    assert_eq!(keep(&off, &[], &give_way), -1.0);
+    // Any target inside the late range lifts it (rule 17(a)(ii)), one at it too.
+    let near = track(&off, DVec2::new(-60.0, 20.0), DVec2::new(5.0, 0.0));
+    let at = track(&off, DVec2::new(80.0, 0.0), DVec2::new(0.0, 5.0));
+    assert_eq!(keep(&off, &[near], &stand_on), 0.0);
+    assert_eq!(keep(&off, &[at], &[]), 0.0);
+    // Land nearer than keep_land_range lifts it; at the range it is charged.
+    let by_land = |land: f64| OwnMotion { land, ..off };
+    assert_eq!(keep(&by_land(99.0), &[], &[]), 0.0);
+    assert_eq!(keep(&by_land(100.0), &[], &[]), -1.0);
+    // In r_C: w_keep times the term, added to the stand-on term it stands beside.
+    let with_stand_on = ColregShaping {
+        weight: 0.1,
+        stand_on_deg: Some(10.0),
+        ..p
+    };
+    let r_c = colreg_shaping(&off, &[far], &stand_on, &with_stand_on);
+    let stand_on_part = 0.1 * shaping_term(&off, &far, &stand_on[0], &with_stand_on);
+    assert!((r_c - (stand_on_part - 0.4)).abs() < 1e-12);
+    assert_eq!(
+        colreg_shaping(&off, &[], &[], &ColregShaping::default()),
+        0.0
+    );
+    // Through the reward's input: the sonar's nearest hit is the land's distance
+    // (fraction × range), and a hit nearer than keep_land_range lifts the term.
+    let ray = |fraction: f64| SonarReturn {
+        direction: glam::DVec3::X,
+        bearing: 0.0,
+        hit: fraction < 1.0,
+        fraction,
+    };
+    let params = RewardParams {
+        colreg: p,
+        ..RewardParams::default()
+    };
+    let sonar_far = [ray(1.0), ray(0.9)];
+    let sonar_near = [ray(1.0), ray(0.9), ray(0.5)];
+    let input = |sonar| RewardInput {
+        velocity: off.velocity,
+        forward: DVec2::from_angle(off.heading),
+        to_waypoint: DVec2::Y,
+        collision: false,
+        sonar,
+        sonar_range: 150.0,
+        tracks: &[],
+        max_speed: 25.0,
+        max_steps: 10_000.0,
+        encounters: &[],
+    };
+    // 0.9 × 150 = 135 m: charged; 0.5 × 150 = 75 m: lifted.
+    assert!((step_reward(&input(&sonar_far), &params).r_c + 0.4).abs() < 1e-12);
+    assert_eq!(step_reward(&input(&sonar_near), &params).r_c, 0.0);
+}
+
+#[test]
 fn bad_shaping_constants_name_their_key() {
     let mut params = RewardParams::default();
     params.colreg.weight = -1.0;
@@ -522,6 +616,27 @@ fn bad_shaping_constants_name_their_key() {
                 ..ColregShaping::default()
             },
             "rewards.colreg.stand_on_deg",
+        ),
+        (
+            ColregShaping {
+                keep_weight: -0.5,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.keep_weight",
+        ),
+        (
+            ColregShaping {
+                keep_deg: 0.0,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.keep_deg",
+        ),
+        (
+            ColregShaping {
+                keep_land_range: f64::INFINITY,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.keep_land_range",
         ),
     ] {
         params.colreg = bad;

@@ -167,8 +167,9 @@ impl EncounterEnv {
             let own = crate::task::OwnMotion {
                 velocity: me.velocity.truncate(),
                 heading: me.heading,
-                // Classifying reads no waypoint (the stand-on term does).
+                // Classifying reads no waypoint nor land (the terms do).
                 waypoint: None,
+                land: f64::INFINITY,
             };
             crate::task::update_situations(&own, &self.radar.tracks, shaping, &mut self.encounters);
         }

@@ -413,8 +413,35 @@ impl TrainingScene {
     fn begin_episodes(&mut self) {
         for i in 0..self.len() {
             self.new_waypoint(i);
+            self.maybe_on_course(i);
         }
         self.sense(true, 0.0);
+    }
+
+    /// With chance `on_course`, turns agent `i`'s vessel onto the bearing of its waypoint
+    /// where it is, at its speed over ground, and forgets its tracks and encounters (their
+    /// bearings and headings were the old heading's); returns whether it did, so that the
+    /// caller sweeps the sensors again. No draw is made with `on_course` 0, so that a
+    /// configuration without it runs the streams it always ran.
+    fn maybe_on_course(&mut self, i: usize) -> bool {
+        let chance = self.model.spec.on_course;
+        if chance == 0.0 || self.agents[i].rng.random::<f64>() >= chance {
+            return false;
+        }
+        let s = self.world.body_state(i);
+        // Aimed from the body's origin, about which it turns: the centre of gravity, on
+        // the centreline, then lies on the same bearing.
+        let to = self.agents[i].waypoint - s.position.truncate();
+        if to == DVec2::ZERO {
+            return false;
+        }
+        let speed = s.linear_velocity.truncate().length();
+        let z = self.model.rest_z;
+        self.world
+            .place_vessel(i, s.position.x, s.position.y, z, to.y.atan2(to.x), speed);
+        self.agents[i].radar.tracks.clear();
+        self.agents[i].encounters.clear();
+        true
     }
 
     /// The configuration.
@@ -621,8 +648,9 @@ impl TrainingScene {
                         let own = OwnMotion {
                             velocity: me.velocity.truncate(),
                             heading: me.heading,
-                            // Classifying reads no waypoint (the stand-on term does).
+                            // Classifying reads no waypoint nor land (the terms do).
                             waypoint: None,
+                            land: f64::INFINITY,
                         };
                         update_situations(
                             &own,
@@ -873,6 +901,7 @@ impl TrainingScene {
                 placed_any = true;
             }
             self.new_waypoint(i);
+            placed_any |= self.maybe_on_course(i);
         }
         if placed_any {
             self.sense(true, 0.0);

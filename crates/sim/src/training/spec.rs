@@ -76,6 +76,12 @@ pub struct TrainingSpec {
     /// which the COLREG benchmark counts give-way action as early. Allowed
     /// [10, area_size].
     pub encounter_run: f64,
+    /// Chance that a new episode begins with the vessel turned onto the bearing of its
+    /// new waypoint, at its speed over ground, where it is: the state a benchmark case
+    /// begins in (`aeolus eval`: the own ship on course for its waypoint). Default 0:
+    /// the paper's episodes, begun on whatever heading the last one left (a random one
+    /// after a collision or a time limit). Allowed [0, 1].
+    pub on_course: f64,
     /// An episode ends after more than this many physics steps in collision, T_Col.
     /// Default 1500 (about 30 s).
     pub collision_steps: u64,
@@ -135,6 +141,7 @@ impl Default for TrainingSpec {
             min_waypoint_distance: 60.0,
             encounters: 0.0,
             encounter_run: 100.0,
+            on_course: 0.0,
             collision_steps: 1500,
             max_steps: None,
             sensors_see_walls: false,
@@ -225,6 +232,7 @@ impl TrainingSpec {
             ),
             ("encounters", self.encounters, 0.0, 1.0),
             ("encounter_run", self.encounter_run, 10.0, self.area_size),
+            ("on_course", self.on_course, 0.0, 1.0),
         ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
                 return bad(f, v.to_string(), &format!("a finite value in [{lo}, {hi}]"));
