@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use aeolus_sim::task::{Outcome, RewardTerms};
 use aeolus_sim::training::{StepBatch, TrainingScene, TrainingSpec};
 use aeolus_sim::{ErrorKind, SimError};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -239,6 +239,31 @@ impl Scene {
         }
         out.set_item("terms", terms)?;
         Ok(out)
+    }
+
+    /// The SB-MPC baseline's actions for the agents `agents` (int64 indices), float64
+    /// (len(agents), 2): each steering for its waypoint at `speed` m/s and keeping clear,
+    /// by the rules, of what its radar tracks (`TrainingScene::sbmpc_actions`): traffic
+    /// that gives way, for the trainer's `traffic_helm = "sbmpc"`. A bad index or speed
+    /// is a `ConfigError` naming it.
+    fn sbmpc_actions<'py>(
+        &mut self,
+        py: Python<'py>,
+        agents: PyReadonlyArray1<'py, i64>,
+        speed: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = self.scene.len();
+        let mut indices = Vec::with_capacity(agents.len()?);
+        for &i in agents.as_array() {
+            // A negative index is out of range like any other.
+            indices.push(usize::try_from(i).unwrap_or(n));
+        }
+        let actions = self
+            .scene
+            .sbmpc_actions(&indices, speed)
+            .map_err(|e| sim_error(py, e))?;
+        let flat: Vec<f64> = actions.iter().flatten().copied().collect();
+        PyArray1::from_vec(py, flat).reshape([actions.len(), 2])
     }
 
     /// A top view of the scene as it stands, uint8 (pixels, pixels, 3) RGB, north up: the

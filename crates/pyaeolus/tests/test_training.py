@@ -121,6 +121,8 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/clearance.toml",
         "own_motion/apparent.toml",
         "own_motion/stand_on.toml",
+        "own_motion/lone.toml",
+        "own_motion/keep.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -390,6 +392,44 @@ def test_traffic_agents_steer_for_their_waypoints_and_are_not_trained_on(tmp_pat
     state = torch.load(out / "checkpoint.pt", weights_only=False)
     assert state["steps"] == 128 and state["update"] == 2  # 64 steps of one learner each
     assert state["config"]["traffic"] == 1
+
+
+def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_path):
+    from aeolus.train.cli import main
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import check_traffic_helm
+
+    env = aeolus.VecEnv({"grid": 1, "agents_per_area": 3, "islands": False, "sea": {"calm": {}}})
+    env.reset(seed=0)
+    # One action pair per agent asked for, inside the bounds; the waypoint is dead ahead
+    # of no vessel at rest, so the helm turns each toward its own and drives ahead.
+    a = env.sbmpc_actions([1, 2], 5.0)
+    assert a.shape == (2, 2) and np.all(np.abs(a) <= 1.0) and np.all(a[:, 0] > 0.0)
+    with pytest.raises(aeolus.ConfigError) as e:
+        env.sbmpc_actions([3], 5.0)
+    assert e.value.key == "agents"
+    with pytest.raises(aeolus.ConfigError) as e:
+        env.sbmpc_actions([-1], 5.0)
+    assert e.value.key == "agents"
+    with pytest.raises(aeolus.ConfigError) as e:
+        env.sbmpc_actions([0], float("nan"))
+    assert e.value.key == "traffic_speed"
+    with pytest.raises(aeolus.ConfigError) as e:
+        check_traffic_helm(PPOConfig(traffic_helm="colregs"))
+    assert e.value.key == "traffic_helm"
+    with pytest.raises(aeolus.ConfigError) as e:
+        check_traffic_helm(PPOConfig(traffic_helm="sbmpc", traffic_speed=0.0))
+    assert e.value.key == "traffic_speed"
+    check_traffic_helm(PPOConfig(traffic_helm="waypoint", traffic_speed=0.0))  # unused there
+    # A run with SB-MPC traffic: the learner's decisions only, the helm recorded.
+    config = tmp_path / "scene.toml"
+    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n'
+                      '[ppo]\ntraffic = 1\ntraffic_helm = "sbmpc"\n')
+    out = tmp_path / "run"
+    assert main(["--config", str(config), "--out", str(out), "--hidden", "8", "--buffer-size", "64",
+                 "--batch-size", "32", "--total-steps", "128"]) == 0
+    state = torch.load(out / "checkpoint.pt", weights_only=False)
+    assert state["steps"] == 128 and state["config"]["traffic_helm"] == "sbmpc"
 
 
 def test_a_first_ctrl_c_waits_for_a_safe_point_and_a_second_interrupts_at_once():

@@ -72,6 +72,9 @@ class Scene:
         terminated, truncated, final_observations, outcome (uint8 indices into OUTCOMES),
         collision, nearest_target_m, terms."""
     def stats_json(self) -> str: ...
+    def sbmpc_actions(self, agents: npt.NDArray[np.int64], speed: float) -> npt.NDArray[np.float64]:
+        """The SB-MPC baseline's actions (len(agents), 2) for those agents, steering for
+        their waypoints at `speed` m/s and keeping clear of what their radars track."""
     def render(self, pixels: int = 400, area: int | None = None) -> npt.NDArray[np.uint8]:
         """A top view of the scene (or of one area), uint8 (pixels, pixels, 3), north up."""
     def camera_frame(

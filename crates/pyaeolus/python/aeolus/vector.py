@@ -9,6 +9,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import numpy.typing as npt
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -171,6 +172,13 @@ class VecEnv(VectorEnv):
     def close_extras(self, **kwargs: Any) -> None:
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()
+
+    def sbmpc_actions(self, agents: npt.ArrayLike, speed: float) -> np.ndarray:
+        """The SB-MPC baseline's actions (len(agents), 2) for the agents of index
+        `agents`, steering for their waypoints at `speed` m/s and keeping clear, by the
+        rules, of what their radars track: traffic that gives way (`Scene.sbmpc_actions`)."""
+        with self._guard.call("sbmpc_actions"):
+            return self.scene.sbmpc_actions(np.ascontiguousarray(agents, dtype=np.int64), float(speed))
 
     def stats(self) -> list[dict[str, Any]]:
         """Per-agent totals since the last reset."""

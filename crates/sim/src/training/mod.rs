@@ -6,7 +6,9 @@ mod picture;
 pub mod recording;
 mod scene;
 mod spec;
+mod traffic;
 
 pub use picture::scene_picture;
 pub use scene::{Agent, AgentStats, StepBatch, TrainingModel, TrainingScene};
 pub use spec::{Autoreset, TrainingSpec};
+pub use traffic::TrafficPilot;

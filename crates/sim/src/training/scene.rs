@@ -68,6 +68,9 @@ pub struct Agent {
     pub pending_reset: bool,
     /// What the agent has done so far.
     pub stats: AgentStats,
+    /// Its SB-MPC pilot's scratch, where the trainer steers it as traffic
+    /// ([`TrainingScene::sbmpc_actions`]); reset with every episode.
+    pub traffic: super::TrafficPilot,
 }
 
 /// Per-agent totals over a run, for logs and the `train-scene` summary.
@@ -365,6 +368,7 @@ fn spawn_agents(
             outcome: Outcome::Running,
             pending_reset: false,
             stats: AgentStats::default(),
+            traffic: super::TrafficPilot::default(),
         });
     }
     Ok(agents)
@@ -513,6 +517,7 @@ impl TrainingScene {
         agent.steps = 0;
         agent.collision_steps = 0;
         agent.episode_return = 0.0;
+        agent.traffic = super::TrafficPilot::default();
     }
 
     /// A waypoint for agent `i` at `here` whose way meets an area-mate's at the moment both

@@ -9,7 +9,7 @@ use aeolus_colav::Vessel;
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
 use aeolus_colav::vo::{self, VoParams};
 use aeolus_hull::Action;
-use aeolus_sensors::{RadarSpec, RadarState, radar_step};
+use aeolus_sensors::{RadarSpec, RadarState, Track, radar_step};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -95,26 +95,31 @@ impl ColavPilot {
                     heading: v.heading,
                 })
                 .collect(),
-            Sensing::Radar => self
-                .radar
-                .tracks
-                .iter()
-                .map(|t| {
-                    let velocity = t.velocity.truncate();
-                    let direction = DVec2::from_angle(own.heading + t.bearing);
-                    Vessel {
-                        position: own.position + direction * t.distance,
-                        velocity,
-                        heading: if velocity.length() > 0.2 {
-                            velocity.y.atan2(velocity.x)
-                        } else {
-                            own.heading + t.bearing
-                        },
-                    }
-                })
-                .collect(),
+            Sensing::Radar => tracked_vessels(own, &self.radar.tracks),
         }
     }
+}
+
+/// The vessels `tracks` report, as collision avoidance sees them from `own`: each at its
+/// measured distance along its bearing (to the hull, not the centre), with its velocity
+/// over ground, and its course as its heading (the bearing when it is nearly stopped).
+pub fn tracked_vessels(own: &Vessel, tracks: &[Track]) -> Vec<Vessel> {
+    tracks
+        .iter()
+        .map(|t| {
+            let velocity = t.velocity.truncate();
+            let direction = DVec2::from_angle(own.heading + t.bearing);
+            Vessel {
+                position: own.position + direction * t.distance,
+                velocity,
+                heading: if velocity.length() > 0.2 {
+                    velocity.y.atan2(velocity.x)
+                } else {
+                    own.heading + t.bearing
+                },
+            }
+        })
+        .collect()
 }
 
 impl Controller for ColavPilot {

@@ -45,6 +45,14 @@ class PPOConfig:
     traffic_thrust: float = 0.1
     """Thrust of the traffic's helm: 0.1 holds the motorboat at about 5.4 m/s (the helm's
     speed loop settles there when commanded 5 m/s), the benchmark's target speed."""
+    traffic_helm: str = "waypoint"
+    """How the traffic is steered: `waypoint`, the helm above, avoiding nobody (as the
+    benchmark's targets hold their course); or `sbmpc`, the SB-MPC baseline on each traffic
+    vessel's radar at `traffic_speed`, keeping clear by the rules where it is the give-way
+    vessel, so that a learner standing on (rule 17) meets a vessel that gives way
+    (`aeolus_sim::training::traffic`)."""
+    traffic_speed: float = 5.0
+    """Cruise speed of the `sbmpc` traffic, m/s (the benchmark's target speed)."""
     init: str | None = None
     """Start from this policy (fine-tuning): a trainer's `checkpoint.pt` (actor, critic,
     log-std and normalisation), an exported `policy.safetensors` (actor, log-std and

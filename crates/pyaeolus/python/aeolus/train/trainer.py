@@ -135,6 +135,31 @@ def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
     return np.stack([np.full(len(obs), config.traffic_thrust), yaw], axis=1)
 
 
+TRAFFIC_HELMS = ("waypoint", "sbmpc")
+
+
+def check_traffic_helm(config: PPOConfig) -> None:
+    """A `traffic_helm` not in `TRAFFIC_HELMS`, or an `sbmpc` traffic speed outside
+    (0, 50] m/s, is a `ConfigError` naming it."""
+    from .._aeolus import ConfigError
+
+    if config.traffic_helm not in TRAFFIC_HELMS:
+        error = ConfigError(f"traffic_helm {config.traffic_helm!r}: allowed one of {', '.join(TRAFFIC_HELMS)}")
+        error.key = "traffic_helm"
+        raise error
+    if config.traffic_helm == "sbmpc" and not (math.isfinite(config.traffic_speed) and 0.0 < config.traffic_speed <= 50.0):
+        error = ConfigError(f"traffic_speed {config.traffic_speed}: allowed (0, 50] m/s")
+        error.key = "traffic_speed"
+        raise error
+
+
+def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig) -> np.ndarray:
+    """The actions of the traffic agents (the mask `traffic`) by `config.traffic_helm`."""
+    if config.traffic_helm == "sbmpc":
+        return env.sbmpc_actions(np.flatnonzero(traffic), config.traffic_speed)
+    return traffic_actions(obs[traffic], config)
+
+
 def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None):
     """Runs the current policy for `steps` decisions from `obs` (moving `bar`), the agents
     of the mask `traffic` on `traffic_actions` and left out of the buffer; returns the
@@ -155,7 +180,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
         act = action.numpy()
         actions[learn] = np.clip(act, -1.0, 1.0)
         if traffic is not None:
-            actions[traffic] = traffic_actions(obs[traffic], config)
+            actions[traffic] = _traffic_step(env, obs, traffic, config)
         next_obs, reward, term, trunc, info = env.step(actions)
         reward, term, trunc = reward[learn], term[learn], trunc[learn]
         buf.obs[t], buf.act[t], buf.logp[t], buf.val[t] = x, act, logp.numpy(), value.numpy()
@@ -397,6 +422,7 @@ def train(
     a history of per-update statistics."""
     torch.manual_seed(config.seed)
     bound_weights(config.bound_coef)
+    check_traffic_helm(config)
     if config.threads:
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()

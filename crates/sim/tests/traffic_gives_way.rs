@@ -1,0 +1,113 @@
+//! `TrainingScene::sbmpc_actions`: traffic steered by the SB-MPC baseline keeps clear of
+//! a vessel that does not, where traffic on a plain waypoint helm meets it.
+
+use std::path::Path;
+
+use aeolus_sim::training::{TrainingScene, TrainingSpec};
+use aeolus_sim::world::SeaSpec;
+use glam::DVec3;
+
+/// Agent `i` steered straight for its waypoint at about 5 m/s, blind to everyone.
+fn straight(scene: &TrainingScene, i: usize) -> [f64; 2] {
+    let s = scene.world.body_state(i);
+    let fwd = (s.orientation * DVec3::X).truncate();
+    let to = scene.agents[i].waypoint - scene.world.centre_of_gravity(i).truncate();
+    let error = fwd.perp_dot(to).atan2(fwd.dot(to));
+    let speed = s.linear_velocity.truncate().length();
+    [
+        (0.1 + 0.5 * (5.0 - speed)).clamp(-1.0, 1.0),
+        (2.0 * error).clamp(-1.0, 1.0),
+    ]
+}
+
+/// The closest approach of the two vessels of an area in each episode of its first that
+/// began as a meeting (its waypoint drawn to meet the other's way, `encounters` = 1), m,
+/// over 600 s in each of four areas: the first straight for its waypoints, the second on
+/// SB-MPC at 5 m/s (`sbmpc`) or straight too.
+fn closest_approaches(sbmpc: bool) -> Vec<f64> {
+    let spec = TrainingSpec {
+        grid: 2,
+        agents_per_area: 2,
+        islands: false,
+        sea: SeaSpec::default(),
+        encounters: 1.0,
+        encounter_run: 150.0,
+        min_waypoint_distance: 200.0,
+        seed: 11,
+        ..TrainingSpec::default()
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let mut batch = scene.new_batch();
+    let (first, second): (Vec<usize>, Vec<usize>) =
+        ((0..8).step_by(2).collect(), (1..8).step_by(2).collect());
+    let mut closest = [f64::INFINITY; 4];
+    let mut counted = [false; 4];
+    let mut approaches = Vec::new();
+    for _ in 0..6000 {
+        let traffic = if sbmpc {
+            scene.sbmpc_actions(&second, 5.0).unwrap()
+        } else {
+            second.iter().map(|&i| straight(&scene, i)).collect()
+        };
+        let mut actions = vec![[0.0; 2]; 8];
+        for (k, (&a, &b)) in first.iter().zip(&second).enumerate() {
+            actions[a] = straight(&scene, a);
+            actions[b] = traffic[k];
+        }
+        let before: Vec<u64> = first
+            .iter()
+            .map(|&a| scene.agents[a].stats.encounters)
+            .collect();
+        scene.step(&actions, &mut batch).unwrap();
+        let p = |i| scene.world.centre_of_gravity(i).truncate();
+        for (k, (&a, &b)) in first.iter().zip(&second).enumerate() {
+            closest[k] = closest[k].min(p(a).distance(p(b)));
+            if batch.outcomes[a].is_done() {
+                if counted[k] {
+                    approaches.push(closest[k]);
+                }
+                counted[k] = scene.agents[a].stats.encounters > before[k];
+                closest[k] = f64::INFINITY;
+            }
+        }
+    }
+    approaches
+}
+
+#[test]
+fn sbmpc_traffic_keeps_clear_where_blind_traffic_meets() {
+    let near = |d: &[f64]| d.iter().filter(|&&d| d < 30.0).count();
+    let blind = closest_approaches(false);
+    let kept = closest_approaches(true);
+    assert!(blind.len() >= 3 && kept.len() >= 3, "{blind:?} {kept:?}");
+    // Blind, most meetings come inside the benchmark's safe distance (30 m); with
+    // SB-MPC (its safety distance is 50 m) few do, and none collides.
+    assert!(2 * near(&blind) > blind.len(), "blind: {blind:?}");
+    assert!(
+        4 * near(&kept) <= kept.len(),
+        "kept: {kept:?}, blind: {blind:?}"
+    );
+    assert!(kept.iter().all(|&d| d > 10.0), "kept: {kept:?}");
+}
+
+#[test]
+fn bad_traffic_requests_name_what_is_wrong() {
+    let spec = TrainingSpec {
+        grid: 1,
+        agents_per_area: 2,
+        islands: false,
+        sea: SeaSpec::default(),
+        ..TrainingSpec::default()
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let e = scene.sbmpc_actions(&[2], 5.0).unwrap_err().to_string();
+    assert!(e.contains("agents") && e.contains("index 2"), "{e}");
+    for speed in [0.0, -1.0, f64::NAN, 60.0] {
+        let e = scene.sbmpc_actions(&[0], speed).unwrap_err().to_string();
+        assert!(e.contains("traffic_speed"), "{e}");
+    }
+    // Both agents at once, one action each, inside the bounds.
+    let a = scene.sbmpc_actions(&[0, 1], 5.0).unwrap();
+    assert_eq!(a.len(), 2);
+    assert!(a.iter().flatten().all(|x| x.abs() <= 1.0));
+}
