@@ -388,12 +388,17 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
         heading,
         waypoint: (input.to_waypoint != DVec2::ZERO)
             .then(|| input.to_waypoint.y.atan2(input.to_waypoint.x)),
-        land: input
-            .sonar
-            .iter()
-            .filter(|r| r.hit)
-            .map(|r| r.fraction * input.sonar_range)
-            .fold(f64::INFINITY, f64::min),
+        // Read by the course-keeping term only: no pass over the rays without it.
+        land: if params.colreg.keep_weight != 0.0 {
+            input
+                .sonar
+                .iter()
+                .filter(|r| r.hit)
+                .map(|r| r.fraction * input.sonar_range)
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            f64::INFINITY
+        },
     };
     let r_c = colreg_shaping(&own, input.tracks, input.encounters, &params.colreg);
     let r_total = r_n + r_s + r_d + r_x + r_c;

@@ -13,15 +13,13 @@
 //! The trainer keeps the mask of which agents are traffic; the scene keeps each one's
 //! helm and last behaviour ([`TrafficPilot`], scratch reset with every episode).
 
-use aeolus_colav::Vessel;
-use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
-use glam::DVec3;
-
 use super::scene::TrainingScene;
 use crate::error::SimError;
 use crate::world::ControllerInput;
 use crate::world::colav_pilot::tracked_vessels;
 use crate::world::controller::{Helm, bearing};
+use aeolus_colav::Vessel;
+use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
 
 /// The SB-MPC pilot's scratch for one traffic vessel.
 #[derive(Clone, Copy, Debug, Default)]
@@ -60,10 +58,7 @@ impl TrainingScene {
         for &i in agents {
             let s = self.world.body_state(i);
             let position = self.world.centre_of_gravity(i).truncate();
-            let heading = {
-                let f = (s.orientation * DVec3::X).truncate();
-                f.y.atan2(f.x)
-            };
+            let heading = self.world.heading(i);
             let velocity = s.linear_velocity.truncate();
             let own = Vessel {
                 position,
