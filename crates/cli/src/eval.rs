@@ -18,7 +18,8 @@ pub struct EvalArgs {
     /// The suite: `paper`, `imazu`, or a suite TOML file.
     pub suite: String,
     /// The own ship's controller: `autopilot` (no collision avoidance), `velocity_obstacle`
-    /// or `sbmpc` (on its radar; add `:truth` for ground truth), or `policy:PATH` (an
+    /// or `sbmpc` (on its radar; add `:truth` for ground truth), `sbmpc_stand_on` (SB-MPC
+    /// that holds course for a vessel it stands on for until 75 m), or `policy:PATH` (an
     /// exported policy).
     #[arg(long, default_value = "autopilot")]
     pub own: String,

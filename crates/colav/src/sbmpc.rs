@@ -28,7 +28,15 @@
 //! implementation (P = 1, Q = 4, K_coll = 0.5, κ = 10, K_P = 2.5, K_χ = 1.5, K_ΔP = 2,
 //! K_Δχ = 1 to starboard and 1.4 to port; offsets −90° to 90° by 15°, speed factors 0,
 //! ½, 1); the distances and the horizon are scaled to the 8 m motorboat.
+//!
+//! **Standing on (an option, not Johansen's).** SB-MPC acts for every close target whose
+//! predicted distance falls under d_safe, the vessels it should stand on for included, so
+//! it fails Rule 17 wherever it is the stand-on vessel. With
+//! [`SbmpcParams::stand_on_range`] a stand-on target counts only once this close: the
+//! own ship holds its course and speed until the give-way vessel has failed to keep out
+//! of the way, then acts by the same cost (which charges port turns more).
 
+use aeolus_colreg::Situation;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -73,6 +81,16 @@ pub struct SbmpcParams {
     pub course_change_cost_starboard: f64,
     /// Cost of changing the course offset to port, per rad². Default 1.4.
     pub course_change_cost_port: f64,
+    /// Rule 17, m: a target the own ship stands on for (crossing from its port side, or
+    /// overtaking it, classified by `aeolus_colreg::classify`) is left out of the hazard
+    /// while farther than this, so that the own ship keeps its course and speed (17(a)(i))
+    /// until the give-way vessel's action, or its lack, leaves it this close (17(a)(ii),
+    /// (b)). Default `None`: every close target counts, as Johansen's SB-MPC, which acts
+    /// for a stand-on target as soon as its predicted distance falls under d_safe (the
+    /// benchmark's rule 17 fails in every stand-on encounter for it). The benchmark's
+    /// `sbmpc_stand_on` sets 75: inside its late range of 80 m between centres, as a
+    /// radar track's distance is to the hull.
+    pub stand_on_range: Option<f64>,
 }
 
 impl Default for SbmpcParams {
@@ -93,7 +111,38 @@ impl Default for SbmpcParams {
             speed_change_cost: 2.0,
             course_change_cost_starboard: 1.0,
             course_change_cost_port: 1.4,
+            stand_on_range: None,
         }
+    }
+}
+
+impl SbmpcParams {
+    /// Checks the fields a scenario may set out of range: a positive, finite horizon and
+    /// step, at least one course offset and speed factor, finite non-negative distances;
+    /// the error names the field and what is allowed.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [("horizon", self.horizon), ("step", self.step)];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v}: allowed a finite number > 0"));
+            }
+        }
+        if self.course_offsets_deg.is_empty() || self.speed_factors.is_empty() {
+            return Err(
+                "course_offsets_deg, speed_factors: allowed at least one value each".into(),
+            );
+        }
+        let distances = [
+            ("safe_distance", self.safe_distance),
+            ("close_distance", self.close_distance),
+            ("stand_on_range", self.stand_on_range.unwrap_or(0.0)),
+        ];
+        for (name, v) in distances {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} = {v}: allowed a finite distance ≥ 0 m"));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -123,9 +172,37 @@ impl Behaviour {
     }
 }
 
+/// The targets SB-MPC weighs, each with whether the own ship must give way to it (head-on
+/// or crossing from starboard): those within the close distance, less the vessels it
+/// stands on for beyond [`SbmpcParams::stand_on_range`]. Empty: it steers the nominal
+/// behaviour, for its waypoint.
+pub fn counted<'a>(
+    own: &Vessel,
+    targets: &'a [Vessel],
+    p: &SbmpcParams,
+) -> Vec<(&'a Vessel, bool)> {
+    let score = aeolus_colreg::ScoreParams::default();
+    targets
+        .iter()
+        .filter_map(|t| {
+            let range = t.position.distance(own.position);
+            if range > p.close_distance {
+                return None;
+            }
+            let situation = aeolus_colreg::classify(&own.sample(), &t.sample(), &score);
+            let stands_on = matches!(situation, Situation::CrossingStandOn | Situation::Overtaken);
+            if stands_on && p.stand_on_range.is_some_and(|r| range > r) {
+                return None;
+            }
+            let gives_way = matches!(situation, Situation::HeadOn | Situation::CrossingGiveWay);
+            Some((t, gives_way))
+        })
+        .collect()
+}
+
 /// The behaviour of least cost for the own ship, whose guidance asks for course `course`
 /// (rad counterclockwise from east) at `speed` (m/s), among `targets`, after `last`.
-/// With no target within the close distance, the nominal behaviour.
+/// With no target [`counted`], the nominal behaviour.
 pub fn choose(
     own: &Vessel,
     targets: &[Vessel],
@@ -134,19 +211,7 @@ pub fn choose(
     last: Behaviour,
     p: &SbmpcParams,
 ) -> Behaviour {
-    let score = aeolus_colreg::ScoreParams::default();
-    let near: Vec<(&Vessel, bool)> = targets
-        .iter()
-        .filter(|t| t.position.distance(own.position) <= p.close_distance)
-        .map(|t| {
-            let situation = aeolus_colreg::classify(&own.sample(), &t.sample(), &score);
-            let gives_way = matches!(
-                situation,
-                aeolus_colreg::Situation::HeadOn | aeolus_colreg::Situation::CrossingGiveWay
-            );
-            (t, gives_way)
-        })
-        .collect();
+    let near = counted(own, targets, p);
     if near.is_empty() {
         return Behaviour::default();
     }

@@ -1,7 +1,8 @@
 //! The planners' choices in canonical encounters: with nobody near they follow the
 //! guidance; meeting head-on they turn to starboard; a vessel crossing from starboard they
 //! pass astern of (turning to starboard or slowing, never crossing ahead); a vessel
-//! crossing from port they stand on for until collision is close; and the velocity
+//! crossing from port they stand on for until collision is close (SB-MPC with its
+//! `stand_on_range`; Johansen's acts at once); and the velocity
 //! obstacle's choice never enters a safety radius within the horizon when it need not.
 
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
@@ -127,6 +128,113 @@ fn a_vessel_crossing_from_port_is_stood_on_for_until_collision_is_close() {
     let u = vo::choose(&own(), &close, preferred, preferred, &p);
     assert_ne!(u, preferred);
     assert!(DVec2::Y.perp_dot(u) <= 1e-9, "turned to port: {u:?}");
+}
+
+/// SB-MPC's choice for the own ship heading north at 5 m/s among `targets`, with
+/// `stand_on_range`.
+fn sbmpc_with(targets: &[Vessel], stand_on_range: Option<f64>) -> Behaviour {
+    let p = SbmpcParams {
+        stand_on_range,
+        ..SbmpcParams::default()
+    };
+    sbmpc::choose(&own(), targets, NORTH, 5.0, Behaviour::default(), &p)
+}
+
+#[test]
+fn with_a_stand_on_range_sbmpc_holds_course_for_a_vessel_it_stands_on_for_until_that_close() {
+    // Crossing from port on a collision course (both at (0, 200) after 40 s), 283 m off:
+    // Johansen's SB-MPC manoeuvres at once; with the range it holds course and speed.
+    let crossing = [boat(-200.0, 200.0, 0.0, 5.0)];
+    assert_ne!(sbmpc_with(&crossing, None), Behaviour::default());
+    assert_eq!(sbmpc_with(&crossing, Some(80.0)), Behaviour::default());
+    // Overtaken: a vessel astern at 8 m/s, 150 m off, running it down.
+    let overtaking = [boat(0.0, -150.0, NORTH, 8.0)];
+    assert_ne!(sbmpc_with(&overtaking, None), Behaviour::default());
+    assert_eq!(sbmpc_with(&overtaking, Some(80.0)), Behaviour::default());
+    // 10 s from collision (71 m): it acts, and not to port (rule 17(c)).
+    let close = [boat(-50.0, 50.0, 0.0, 5.0)];
+    let b = sbmpc_with(&close, Some(80.0));
+    assert_ne!(b, Behaviour::default());
+    assert!(b.course_offset_deg >= 0.0, "turned to port: {b:?}");
+    // A vessel it must give way to (crossing from starboard) still counts at 283 m: the
+    // option is rule 17's, not a delay of every action.
+    let give_way = [boat(200.0, 200.0, std::f64::consts::PI, 5.0)];
+    assert_eq!(
+        sbmpc_with(&give_way, Some(80.0)),
+        sbmpc_with(&give_way, None)
+    );
+    assert_ne!(sbmpc_with(&give_way, Some(80.0)), Behaviour::default());
+}
+
+#[test]
+fn sbmpc_weighs_the_close_targets_less_those_it_stands_on_for_beyond_its_range() {
+    let p = SbmpcParams {
+        stand_on_range: Some(80.0),
+        ..SbmpcParams::default()
+    };
+    let give_way = boat(200.0, 200.0, std::f64::consts::PI, 5.0);
+    let stand_on = boat(-200.0, 200.0, 0.0, 5.0);
+    let far = boat(0.0, 400.0, -NORTH, 5.0);
+    // Beyond the close distance (300 m): nothing weighed, the nominal behaviour.
+    assert!(sbmpc::counted(&own(), &[far], &p).is_empty());
+    let (me, targets) = (own(), [give_way, stand_on, far]);
+    let weighed = sbmpc::counted(&me, &targets, &p);
+    assert_eq!(weighed.len(), 1);
+    assert_eq!(weighed[0].0.position, give_way.position);
+    assert!(
+        weighed[0].1,
+        "the own ship gives way to a vessel on its starboard bow"
+    );
+    // Without the range the stand-on target counts, and the own ship need not give way.
+    let pair = [give_way, stand_on];
+    let all = sbmpc::counted(&me, &pair, &SbmpcParams::default());
+    assert_eq!(all.len(), 2);
+    assert!(!all[1].1);
+}
+
+#[test]
+fn bad_sbmpc_parameters_name_the_field() {
+    assert!(SbmpcParams::default().validate().is_ok());
+    for (p, field) in [
+        (
+            SbmpcParams {
+                stand_on_range: Some(-1.0),
+                ..SbmpcParams::default()
+            },
+            "stand_on_range",
+        ),
+        (
+            SbmpcParams {
+                stand_on_range: Some(f64::NAN),
+                ..SbmpcParams::default()
+            },
+            "stand_on_range",
+        ),
+        (
+            SbmpcParams {
+                horizon: 0.0,
+                ..SbmpcParams::default()
+            },
+            "horizon",
+        ),
+        (
+            SbmpcParams {
+                safe_distance: f64::INFINITY,
+                ..SbmpcParams::default()
+            },
+            "safe_distance",
+        ),
+        (
+            SbmpcParams {
+                course_offsets_deg: vec![],
+                ..SbmpcParams::default()
+            },
+            "course_offsets_deg",
+        ),
+    ] {
+        let e = p.validate().unwrap_err();
+        assert!(e.contains(field), "{e}");
+    }
 }
 
 proptest! {

@@ -96,6 +96,22 @@ fn build(spec: &TrainingSpec, base: &Path) -> Result<(TrainingScene, StepBatch),
     Ok((scene, batch))
 }
 
+/// SB-MPC's advice as numpy arrays: actions (n, 2) and whether it acted (n,).
+type Advice<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
+
+impl Scene {
+    /// Agent indices from Python's int64s; a negative one is out of range like any other
+    /// (the scene names it).
+    fn indices(&self, agents: &PyReadonlyArray1<'_, i64>) -> PyResult<Vec<usize>> {
+        let n = self.scene.len();
+        Ok(agents
+            .as_array()
+            .iter()
+            .map(|&i| usize::try_from(i).unwrap_or(n))
+            .collect())
+    }
+}
+
 #[pymethods]
 impl Scene {
     /// A scene from a JSON object of `TrainingSpec` fields (every key optional; unknown
@@ -242,28 +258,68 @@ impl Scene {
     }
 
     /// The SB-MPC baseline's actions for the agents `agents` (int64 indices), float64
-    /// (len(agents), 2): each steering for its waypoint at `speed` m/s and keeping clear,
-    /// by the rules, of what its radar tracks (`TrainingScene::sbmpc_actions`): traffic
-    /// that gives way, for the trainer's `traffic_helm = "sbmpc"`. A bad index or speed
-    /// is a `ConfigError` naming it.
+    /// (len(agents), 2): each steering for its waypoint at `speed` m/s (None: at its own
+    /// speed over ground) and keeping clear,
+    /// by the rules, of what its radar tracks (`TrainingScene::sbmpc_actions`; with
+    /// `stand_on_range` m, holding course for a vessel it stands on for until it is that
+    /// close): traffic that gives way, for the trainer's `traffic_helm = "sbmpc"`, and
+    /// the expert of its `expert_coef`. A bad index, speed or range is a `ConfigError`
+    /// naming it.
+    #[pyo3(signature = (agents, speed, stand_on_range = None))]
     fn sbmpc_actions<'py>(
         &mut self,
         py: Python<'py>,
         agents: PyReadonlyArray1<'py, i64>,
-        speed: f64,
+        speed: Option<f64>,
+        stand_on_range: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = self.scene.len();
-        let mut indices = Vec::with_capacity(agents.len()?);
-        for &i in agents.as_array() {
-            // A negative index is out of range like any other.
-            indices.push(usize::try_from(i).unwrap_or(n));
-        }
+        let indices = self.indices(&agents)?;
         let actions = self
             .scene
-            .sbmpc_actions(&indices, speed)
+            .sbmpc_actions(&indices, speed, stand_on_range)
             .map_err(|e| sim_error(py, e))?;
         let flat: Vec<f64> = actions.iter().flatten().copied().collect();
         PyArray1::from_vec(py, flat).reshape([actions.len(), 2])
+    }
+
+    /// `sbmpc_actions` with, for each agent, whether SB-MPC weighed any target: (actions
+    /// float64 (len(agents), 2), acting bool (len(agents),)); where it weighed none, its
+    /// action is the waypoint helm's (`TrainingScene::sbmpc_advice`).
+    #[pyo3(signature = (agents, speed, stand_on_range = None))]
+    fn sbmpc_advice<'py>(
+        &mut self,
+        py: Python<'py>,
+        agents: PyReadonlyArray1<'py, i64>,
+        speed: Option<f64>,
+        stand_on_range: Option<f64>,
+    ) -> PyResult<Advice<'py>> {
+        let indices = self.indices(&agents)?;
+        let advice = self
+            .scene
+            .sbmpc_advice(&indices, speed, stand_on_range)
+            .map_err(|e| sim_error(py, e))?;
+        let flat: Vec<f64> = advice.iter().flat_map(|a| a.action).collect();
+        let acting: Vec<bool> = advice.iter().map(|a| a.acting).collect();
+        Ok((
+            PyArray1::from_vec(py, flat).reshape([advice.len(), 2])?,
+            PyArray1::from_vec(py, acting),
+        ))
+    }
+
+    /// The distance to the nearest return of each of `agents`' last sonar ping (int64
+    /// indices), float64 (len(agents),), m; inf where every ray is clear
+    /// (`TrainingScene::nearest_land`). A bad index is a `ConfigError` naming it.
+    fn nearest_land<'py>(
+        &self,
+        py: Python<'py>,
+        agents: PyReadonlyArray1<'py, i64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let indices = self.indices(&agents)?;
+        let land = self
+            .scene
+            .nearest_land(&indices)
+            .map_err(|e| sim_error(py, e))?;
+        Ok(PyArray1::from_vec(py, land))
     }
 
     /// A top view of the scene as it stands, uint8 (pixels, pixels, 3) RGB, north up: the

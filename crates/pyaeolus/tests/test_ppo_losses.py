@@ -4,7 +4,7 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from aeolus.train.losses import gae, ppo_losses  # noqa: E402
+from aeolus.train.losses import gae, imitation_loss, ppo_losses  # noqa: E402
 
 
 def test_gae_matches_a_hand_computed_example():
@@ -91,3 +91,20 @@ def test_a_bound_weight_per_action_charges_each_action_by_its_own():
     assert abs(float(grad[0, 1]) + 2 * 0.76 / 2) < 1e-6
     both = ppo_losses(z, z, z, z, z, z, z, 0.2, None, 0.0, 0.5, mean.detach(), [0.5, 2.0])
     assert abs(float(both["bound_loss"]) - (0.5 * 9.0 + 2.0 * 0.76**2) / 2) < 1e-6
+
+
+def test_the_imitation_loss_is_the_weighted_squared_error_over_the_counted_decisions():
+    mean = torch.tensor([[0.5, -0.9], [0.0, 0.2], [1.0, 1.0]], requires_grad=True)
+    target = torch.tensor([[0.1, 0.1], [0.0, -0.8], [-1.0, -1.0]])
+    mask = torch.tensor([True, True, False])
+    loss = imitation_loss(mean, target, mask, [0.5, 2.0])
+    # Row 0: 0.5·0.4² + 2·1.0² = 2.08; row 1: 0 + 2·1.0² = 2; row 2 left out: (2.08 + 2)/2.
+    assert loss.item() == pytest.approx(2.04)
+    loss.backward()
+    # d/dμ = 2·c·(μ − a)/counted on the counted rows, nothing on the other.
+    expected = torch.tensor([[0.5 * 0.4, 2.0 * -1.0], [0.0, 2.0 * 1.0], [0.0, 0.0]])
+    assert torch.allclose(mean.grad, expected)
+    # One weight for every action; an empty mask costs nothing.
+    one = imitation_loss(mean.detach(), target, mask, 1.0)
+    assert one.item() == pytest.approx((0.16 + 1.0 + 1.0) / 2)
+    assert imitation_loss(mean.detach(), target, torch.zeros(3, dtype=torch.bool), 1.0).item() == 0.0

@@ -116,6 +116,9 @@ def test_bad_env_config_names_the_key():
     assert e.value.key == "trafic"
     with pytest.raises(aeolus.ConfigError, match="value_clip"):
         ar.rllib_config(PPOConfig(value_clip=0.2), tiny_env_config())
+    with pytest.raises(aeolus.ConfigError, match="expert_coef") as e:
+        ar.rllib_config(PPOConfig(expert_coef=[0.0, 1.0]), tiny_env_config())
+    assert e.value.key == "expert_coef"
 
 
 def test_combine_is_the_statistics_of_the_union():

@@ -1,5 +1,6 @@
 """Training: Stable-Baselines3 runs on the adapter, and our PPO learns an easy task."""
 
+import json
 import os
 import stat
 
@@ -123,6 +124,7 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/stand_on.toml",
         "own_motion/lone.toml",
         "own_motion/keep.toml",
+        "own_motion/expert.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -413,7 +415,7 @@ def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_pa
     assert e.value.key == "agents"
     with pytest.raises(aeolus.ConfigError) as e:
         env.sbmpc_actions([0], float("nan"))
-    assert e.value.key == "traffic_speed"
+    assert e.value.key == "speed"
     with pytest.raises(aeolus.ConfigError) as e:
         check_traffic_helm(PPOConfig(traffic_helm="colregs"))
     assert e.value.key == "traffic_helm"
@@ -430,6 +432,91 @@ def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_pa
                  "--batch-size", "32", "--total-steps", "128"]) == 0
     state = torch.load(out / "checkpoint.pt", weights_only=False)
     assert state["steps"] == 128 and state["config"]["traffic_helm"] == "sbmpc"
+
+
+def test_the_scene_gives_sbmpc_advice_that_stands_on_and_the_nearest_land():
+    env = aeolus.VecEnv({"grid": 1, "agents_per_area": 2, "islands": False, "sea": {"calm": {}}})
+    env.reset(seed=0)
+    a = env.sbmpc_actions([0, 1], 5.0, 80.0)
+    assert a.shape == (2, 2) and np.all(np.abs(a) <= 1.0)
+    # No island, and the walls unseen by default: no sonar return anywhere.
+    assert np.all(np.isinf(env.nearest_land([0, 1])))
+    for bad in (-1.0, float("nan")):
+        with pytest.raises(aeolus.ConfigError) as e:
+            env.sbmpc_actions([0], 5.0, bad)
+        assert e.value.key == "stand_on_range"
+    with pytest.raises(aeolus.ConfigError) as e:
+        env.nearest_land([2])
+    assert e.value.key == "agents"
+    # The advice: the same actions, and whether SB-MPC weighed a target. The two vessels
+    # of a meeting at rest have no relative motion to weigh; far off, none is close.
+    actions, acting = env.sbmpc_advice([0, 1], 5.0, 80.0)
+    assert np.array_equal(actions, env.sbmpc_actions([0, 1], 5.0, 80.0)) and acting.dtype == bool
+    islands = aeolus.VecEnv({"grid": 2, "agents_per_area": 2, "sea": {"calm": {}}})
+    islands.reset(seed=0)
+    sonar = next(sl for sl in islands.layout["slices"] if sl["name"] == "o_s")
+    sonar_range = json.loads(islands.scene.config_json())["sonar"]["range"]
+    seen = 0
+    for _ in range(40):
+        obs, *_ = islands.step(np.tile([1.0, 0.3], (islands.num_envs, 1)))
+        land = islands.nearest_land(np.arange(islands.num_envs))
+        # The same returns as the observation encodes them: per ray (ζ_ray, ζ_hit, ζ_frac).
+        rays = obs[:, sonar["start"] : sonar["start"] + sonar["len"]].reshape(islands.num_envs, -1, 5)
+        hits = np.where(rays[:, :, 3] > 0.5, rays[:, :, 4] * sonar_range, np.inf).min(axis=1)
+        assert np.allclose(land, hits, rtol=1e-5, atol=1e-3)
+        seen += int(np.isfinite(land).sum())
+    assert seen > 0, "no agent came within sonar range of its island"
+
+
+def test_the_expert_pulls_the_policys_mean_toward_sbmpc_and_bad_settings_are_named(tmp_path):
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import expert_weights
+
+    assert expert_weights(PPOConfig()) == [0.0, 0.0]
+    assert expert_weights(PPOConfig(expert_coef=[0.0, 1.0])) == [0.0, 1.0]
+    for field, value in [
+        ("expert_coef", -1.0),
+        ("expert_coef", [1.0]),
+        ("expert_speed", 0.0),
+        ("expert_stand_on_range", -5.0),
+        ("expert_land_range", float("nan")),
+        ("expert_scope", "everywhere"),
+    ]:
+        with pytest.raises(aeolus.ConfigError) as e:
+            expert_weights(PPOConfig(**{field: value}))
+        assert e.value.key == field
+    # Two runs of the same seed, with the expert's yaw weighted and without; then each
+    # policy's mean yaw against the expert's on states neither run trained on: weighted,
+    # it comes several times nearer (no land: every decision counts).
+    from aeolus.train.trainer import _features, train
+
+    def scene(seed):
+        return aeolus.VecEnv({"grid": 1, "agents_per_area": 2, "islands": False, "sea": {"calm": {}}, "seed": seed})
+
+    def yaw_error(model, rms, ppo):
+        env = scene(7)
+        obs, _ = env.reset(seed=7)
+        errors = []
+        for _ in range(100):
+            with torch.no_grad():
+                mean = model.mean(torch.from_numpy(_features(obs, rms, ppo, update=False))).numpy()
+            expert = env.sbmpc_actions([0, 1], ppo.expert_speed, ppo.expert_stand_on_range)
+            errors.append((mean[:, 1] - expert[:, 1]) ** 2)
+            obs, *_ = env.step(np.clip(mean, -1.0, 1.0))
+        return float(np.mean(errors))
+
+    errors = {}
+    for coef in (0.0, 5.0):
+        ppo = PPOConfig(expert_coef=[0.0, coef], learning_rate=3e-3, hidden=[16], buffer_size=512, batch_size=128,
+                        epochs=5, total_steps=8192, seed=1)
+        run = train(scene(0), ppo)
+        if coef:
+            history = run["history"]
+            assert all(np.isfinite(h["imitation_loss"]) and h["expert_share"] == 1.0 for h in history)
+        else:
+            assert all("imitation_loss" not in h and h["expert_share"] == 0.0 for h in run["history"])
+        errors[coef] = yaw_error(run["model"], run["rms"], ppo)
+    assert errors[5.0] < 0.5 * errors[0.0], errors
 
 
 def test_a_first_ctrl_c_waits_for_a_safe_point_and_a_second_interrupts_at_once():

@@ -1,7 +1,8 @@
 //! The classical baselines in the simulator, on their radar: velocity obstacles and
 //! SB-MPC meet Imazu's head-on and crossing-from-starboard problems without collision,
 //! passing port to port and astern, where the autopilot collides; both read the same
-//! scenario keys as any controller, and an unknown one is refused by name.
+//! scenario keys as any controller, and an unknown one is refused by name; SB-MPC with a
+//! stand-on range holds course for a vessel on its port side until the late range.
 
 use std::path::Path;
 
@@ -76,4 +77,44 @@ fn controller_names_are_checked() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("nonsense"), "{err}");
+    // A value out of range is refused when the world is compiled, by its field.
+    let text = text.replace("horizon = 30.0, nonsense = 1", "stand_on_range = -5.0");
+    let spec = aeolus_sim::scenario_file::parse_scenario(&text, "bad.toml").unwrap();
+    let err = aeolus_sim::world::WorldModel::compile(&spec, Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("params") && err.contains("stand_on_range"),
+        "{err}"
+    );
+    assert!(own_controller("sbmpc_stand_on:truth", &suite).is_ok());
+}
+
+/// The paper's rule-17 case: the own ship crosses with a vessel on its port side that
+/// steers for its own waypoint and avoids nobody.
+#[test]
+fn sbmpc_stand_on_holds_course_until_the_late_range_where_sbmpc_manoeuvres_at_once() {
+    let mut suite = SuiteSpec::load("paper").unwrap();
+    suite.cases.retain(|c| c.name == "rule15-crossing-stand-on");
+    let late = aeolus_colreg::ScoreParams::default().late_range;
+    for own in ["sbmpc", "sbmpc_stand_on"] {
+        let options = EvalOptions {
+            own: own_controller(own, &suite).unwrap(),
+            ..EvalOptions::default()
+        };
+        let report = evaluate(&suite, own, &options, Path::new("."), |_, _| {}).unwrap();
+        let case = &report.cases[0];
+        let e = &case.encounters[0];
+        let first = e.metrics.manoeuvre.expect("both act in the end").range;
+        assert!(case.collided_with.is_empty(), "{own}: {case:?}");
+        if own == "sbmpc" {
+            assert!(first > 2.0 * late, "{own}: first manoeuvre at {first} m");
+            assert!(!e.verdict.passed, "{own}: {:?}", e.verdict);
+        } else {
+            assert!(first <= late, "{own}: first manoeuvre at {first} m");
+            assert!(e.verdict.passed, "{own}: {:?}", e.verdict);
+            // Acting in the late range, it turns to starboard, not toward the vessel.
+            assert!(e.metrics.max_port_deg < 5.0, "{own}: {:?}", e.metrics);
+        }
+    }
 }

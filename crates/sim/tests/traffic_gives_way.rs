@@ -45,7 +45,7 @@ fn closest_approaches(sbmpc: bool) -> Vec<f64> {
     let mut approaches = Vec::new();
     for _ in 0..6000 {
         let traffic = if sbmpc {
-            scene.sbmpc_actions(&second, 5.0).unwrap()
+            scene.sbmpc_actions(&second, Some(5.0), None).unwrap()
         } else {
             second.iter().map(|&i| straight(&scene, i)).collect()
         };
@@ -100,14 +100,80 @@ fn bad_traffic_requests_name_what_is_wrong() {
         ..TrainingSpec::default()
     };
     let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
-    let e = scene.sbmpc_actions(&[2], 5.0).unwrap_err().to_string();
+    let e = scene
+        .sbmpc_actions(&[2], Some(5.0), None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("agents") && e.contains("index 2"), "{e}");
     for speed in [0.0, -1.0, f64::NAN, 60.0] {
-        let e = scene.sbmpc_actions(&[0], speed).unwrap_err().to_string();
-        assert!(e.contains("traffic_speed"), "{e}");
+        let e = scene
+            .sbmpc_actions(&[0], Some(speed), None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("speed"), "{e}");
     }
+    for range in [-1.0, f64::NAN, f64::INFINITY] {
+        let e = scene
+            .sbmpc_actions(&[0], Some(5.0), Some(range))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("stand_on_range"), "{e}");
+    }
+    let e = scene.nearest_land(&[0, 5]).unwrap_err().to_string();
+    assert!(e.contains("agents") && e.contains("index 5"), "{e}");
     // Both agents at once, one action each, inside the bounds.
-    let a = scene.sbmpc_actions(&[0, 1], 5.0).unwrap();
+    let a = scene.sbmpc_actions(&[0, 1], None, Some(80.0)).unwrap();
     assert_eq!(a.len(), 2);
     assert!(a.iter().flatten().all(|x| x.abs() <= 1.0));
+}
+
+/// The distance from `p` to the nearest enclosure wall of a one-area scene of `size` m
+/// centred on the origin (the walls are its edges), m.
+fn to_walls(p: glam::DVec2, size: f64) -> f64 {
+    let half = 0.5 * size;
+    (half - p.x.abs()).min(half - p.y.abs())
+}
+
+#[test]
+fn the_nearest_land_is_no_nearer_than_the_nearest_wall_and_absent_where_unseen() {
+    for see in [false, true] {
+        let spec = TrainingSpec {
+            grid: 1,
+            agents_per_area: 4,
+            islands: false,
+            sea: SeaSpec::default(),
+            sensors_see_walls: see,
+            seed: 5,
+            ..TrainingSpec::default()
+        };
+        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+        let mut batch = scene.new_batch();
+        let all: Vec<usize> = (0..4).collect();
+        let (mut seen, mut near_walls) = (0, 0);
+        for step in 0..3000 {
+            // Full ahead on a slow turn: the vessels sweep the area and meet its walls.
+            let actions = vec![[1.0, if step % 1000 < 500 { 0.2 } else { -0.2 }]; 4];
+            scene.step(&actions, &mut batch).unwrap();
+            let land = scene.nearest_land(&all).unwrap();
+            for (i, &d) in land.iter().enumerate() {
+                let wall = to_walls(scene.world.centre_of_gravity(i).truncate(), spec.area_size);
+                if wall < 0.5 * spec.sonar.range {
+                    near_walls += 1;
+                }
+                if !see {
+                    assert!(d.is_infinite(), "walls unseen, yet land at {d} m");
+                } else if d.is_finite() {
+                    seen += 1;
+                    // No ray can meet a wall nearer than the wall is (less half its
+                    // thickness and the sensor's offset from the centre of gravity).
+                    assert!(d >= wall - 5.0, "land at {d} m, the nearest wall {wall} m");
+                    assert!(d <= spec.sonar.range + 1e-9, "{d}");
+                }
+            }
+        }
+        assert!(near_walls > 100, "the vessels never came near a wall");
+        if see {
+            assert!(seen > 100, "the sonar never saw a wall ({near_walls} near)");
+        }
+    }
 }

@@ -72,9 +72,18 @@ class Scene:
         terminated, truncated, final_observations, outcome (uint8 indices into OUTCOMES),
         collision, nearest_target_m, terms."""
     def stats_json(self) -> str: ...
-    def sbmpc_actions(self, agents: npt.NDArray[np.int64], speed: float) -> npt.NDArray[np.float64]:
+    def sbmpc_actions(
+        self, agents: npt.NDArray[np.int64], speed: float | None, stand_on_range: float | None = None
+    ) -> npt.NDArray[np.float64]:
         """The SB-MPC baseline's actions (len(agents), 2) for those agents, steering for
-        their waypoints at `speed` m/s and keeping clear of what their radars track."""
+        their waypoints at `speed` m/s (None: their own speeds) and keeping clear of what their radars track (with
+        `stand_on_range`, m: holding course for a vessel it stands on for until that close)."""
+    def sbmpc_advice(
+        self, agents: npt.NDArray[np.int64], speed: float | None, stand_on_range: float | None = None
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+        """`sbmpc_actions` and, per agent, whether SB-MPC weighed any target (False: the waypoint helm's action)."""
+    def nearest_land(self, agents: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
+        """The distance to the nearest return of each agent's last sonar ping, m (inf: none)."""
     def render(self, pixels: int = 400, area: int | None = None) -> npt.NDArray[np.uint8]:
         """A top view of the scene (or of one area), uint8 (pixels, pixels, 3), north up."""
     def camera_frame(

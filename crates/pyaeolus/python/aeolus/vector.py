@@ -173,12 +173,35 @@ class VecEnv(VectorEnv):
         """Marks the environment closed: later calls raise `ClosedEnvironmentError`."""
         self._guard.close()
 
-    def sbmpc_actions(self, agents: npt.ArrayLike, speed: float) -> np.ndarray:
+    def sbmpc_actions(
+        self, agents: npt.ArrayLike, speed: float | None, stand_on_range: float | None = None
+    ) -> np.ndarray:
         """The SB-MPC baseline's actions (len(agents), 2) for the agents of index
-        `agents`, steering for their waypoints at `speed` m/s and keeping clear, by the
-        rules, of what their radars track: traffic that gives way (`Scene.sbmpc_actions`)."""
+        `agents`, steering for their waypoints at `speed` m/s (None: each at its own speed
+        over ground) and keeping clear, by the
+        rules, of what their radars track: traffic that gives way (`Scene.sbmpc_actions`).
+        With `stand_on_range` (m) it holds course and speed for a vessel it stands on for
+        until that vessel is this close (rule 17)."""
         with self._guard.call("sbmpc_actions"):
-            return self.scene.sbmpc_actions(np.ascontiguousarray(agents, dtype=np.int64), float(speed))
+            agents = np.ascontiguousarray(agents, dtype=np.int64)
+            speed = None if speed is None else float(speed)
+            return self.scene.sbmpc_actions(agents, speed, None if stand_on_range is None else float(stand_on_range))
+
+    def sbmpc_advice(
+        self, agents: npt.ArrayLike, speed: float | None, stand_on_range: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """`sbmpc_actions` and, per agent, whether SB-MPC weighed any target: where it
+        weighed none (False), its action is the waypoint helm's, keeping course."""
+        with self._guard.call("sbmpc_advice"):
+            agents = np.ascontiguousarray(agents, dtype=np.int64)
+            speed = None if speed is None else float(speed)
+            return self.scene.sbmpc_advice(agents, speed, None if stand_on_range is None else float(stand_on_range))
+
+    def nearest_land(self, agents: npt.ArrayLike) -> np.ndarray:
+        """The distance (len(agents),) to the nearest return of each agent's last sonar
+        ping, m (land or the area's walls); inf where every ray is clear."""
+        with self._guard.call("nearest_land"):
+            return self.scene.nearest_land(np.ascontiguousarray(agents, dtype=np.int64))
 
     def stats(self) -> list[dict[str, Any]]:
         """Per-agent totals since the last reset."""

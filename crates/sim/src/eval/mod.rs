@@ -23,6 +23,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
+use aeolus_colav::sbmpc::SbmpcParams;
 use aeolus_colreg::ScoreParams;
 use rayon::prelude::*;
 
@@ -61,10 +62,16 @@ impl Default for EvalOptions {
     }
 }
 
+/// The range at which `sbmpc_stand_on` begins to act for a vessel it stands on for, m
+/// (on its radar, to the hull): under the benchmark's late range of 80 m between centres
+/// ([`ScoreParams::late_range`]), so that its first manoeuvre comes when action is allowed.
+pub const SBMPC_STAND_ON_RANGE: f64 = 80.0;
+
 /// The controller the command line names for the own ship of `suite`, cruising at the
 /// suite's own-ship speed: `autopilot` (no collision avoidance), `velocity_obstacle` or
 /// `sbmpc` (on the radar; `velocity_obstacle:truth`, `sbmpc:truth` on ground truth), or
-/// `policy:PATH` (a file or `builtin:NAME`; held to the suite's own-ship speed, as the
+/// `sbmpc_stand_on` (SB-MPC that stands on for its stand-on targets until they are
+/// [`SBMPC_STAND_ON_RANGE`] off), or `policy:PATH` (a file or `builtin:NAME`; held to the suite's own-ship speed, as the
 /// cases' meeting times assume it).
 pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, SimError> {
     let (speed, radius) = (suite.own_speed, WAYPOINT_RADIUS);
@@ -91,6 +98,15 @@ pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, S
             sensing,
             params: Default::default(),
         }),
+        ("sbmpc_stand_on", r) => sensing(r).map(|sensing| ControllerSpec::Sbmpc {
+            speed,
+            radius,
+            sensing,
+            params: SbmpcParams {
+                stand_on_range: Some(SBMPC_STAND_ON_RANGE),
+                ..Default::default()
+            },
+        }),
         ("policy", Some(path)) if !path.is_empty() => Some(ControllerSpec::Policy {
             path: path.into(),
             radius,
@@ -102,7 +118,7 @@ pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, S
         SimError::invalid(
             "own",
             format!(
-                "`{name}`: allowed `autopilot`, `velocity_obstacle[:truth]`, `sbmpc[:truth]` or `policy:PATH`"
+                "`{name}`: allowed `autopilot`, `velocity_obstacle[:truth]`, `sbmpc[:truth]`, `sbmpc_stand_on[:truth]` or `policy:PATH`"
             ),
         )
     })

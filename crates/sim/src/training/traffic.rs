@@ -21,6 +21,20 @@ use crate::world::controller::{Helm, bearing};
 use aeolus_colav::Vessel;
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
 
+/// The least speed SB-MPC plans at when asked to plan at the vessel's own speed, m/s: a
+/// vessel at rest still has a course to steer for.
+pub const MIN_PLANNING_SPEED: f64 = 1.0;
+
+/// SB-MPC's advice for one vessel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SbmpcAdvice {
+    /// Its action (thrust, yaw).
+    pub action: [f64; 2],
+    /// Whether it weighed any target ([`sbmpc::counted`]); false: the action is the
+    /// waypoint helm's.
+    pub acting: bool,
+}
+
 /// The SB-MPC pilot's scratch for one traffic vessel.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TrafficPilot {
@@ -30,30 +44,48 @@ pub struct TrafficPilot {
 
 impl TrainingScene {
     /// The SB-MPC baseline's action (thrust, yaw) for each of `agents`, steering for its
-    /// waypoint at `speed` (m/s) and keeping clear, by the rules, of the vessels its radar
-    /// tracks (with the baseline's default parameters); one decision, held for the
-    /// scene's decision period as any agent's action is. An index out of range or a speed
-    /// outside (0, 50] m/s is an error naming it.
+    /// waypoint at `speed` (m/s; `None`: at its own speed over ground, at least
+    /// [`MIN_PLANNING_SPEED`], so that its predictions are of the motion the vessel has)
+    /// and keeping clear, by the rules, of the vessels its radar
+    /// tracks, with the baseline's default parameters and `stand_on_range`
+    /// ([`SbmpcParams::stand_on_range`]: `None` acts for every target, as the baseline);
+    /// one decision, held for the scene's decision period as any agent's action is. An
+    /// index out of range, a speed outside (0, 50] m/s or a negative or non-finite
+    /// stand-on range is an error naming it.
     pub fn sbmpc_actions(
         &mut self,
         agents: &[usize],
-        speed: f64,
+        speed: Option<f64>,
+        stand_on_range: Option<f64>,
     ) -> Result<Vec<[f64; 2]>, SimError> {
-        if !(speed.is_finite() && speed > 0.0 && speed <= 50.0) {
+        let advice = self.sbmpc_advice(agents, speed, stand_on_range)?;
+        Ok(advice.into_iter().map(|a| a.action).collect())
+    }
+
+    /// [`Self::sbmpc_actions`] with, for each agent, whether SB-MPC weighed any target
+    /// ([`sbmpc::counted`]); where it weighed none its action is the waypoint helm's,
+    /// keeping course (the trainer's `expert_scope = "course_keeping"`).
+    pub fn sbmpc_advice(
+        &mut self,
+        agents: &[usize],
+        speed: Option<f64>,
+        stand_on_range: Option<f64>,
+    ) -> Result<Vec<SbmpcAdvice>, SimError> {
+        if let Some(speed) = speed.filter(|s| !(s.is_finite() && *s > 0.0 && *s <= 50.0)) {
             return Err(SimError::invalid(
-                "traffic_speed",
+                "speed",
                 format!("{speed}: allowed (0, 50] m/s"),
             ));
         }
-        let n = self.len();
-        if let Some(&bad) = agents.iter().find(|&&i| i >= n) {
-            return Err(SimError::invalid(
-                "agents",
-                format!("index {bad}: allowed 0 to {}", n - 1),
-            ));
-        }
+        self.check_agents(agents)?;
+        let params = SbmpcParams {
+            stand_on_range,
+            ..SbmpcParams::default()
+        };
+        params
+            .validate()
+            .map_err(|e| SimError::invalid("stand_on_range", e))?;
         let dt = self.model.spec.dt * self.model.spec.decision_period as f64;
-        let params = SbmpcParams::default();
         let mut actions = Vec::with_capacity(agents.len());
         for &i in agents {
             let s = self.world.body_state(i);
@@ -69,6 +101,8 @@ impl TrainingScene {
             let others = tracked_vessels(&own, &agent.radar.tracks);
             let course = bearing(position.to_array(), agent.waypoint.to_array());
             let pilot = &mut agent.traffic;
+            let speed = speed.unwrap_or(velocity.length().max(MIN_PLANNING_SPEED));
+            let acting = !sbmpc::counted(&own, &others, &params).is_empty();
             let b = sbmpc::choose(&own, &others, course, speed, pilot.last, &params);
             pilot.last = b;
             let v = b.velocity(course, speed);
@@ -80,8 +114,44 @@ impl TrainingScene {
                 dt,
             };
             let action = pilot.helm.steer(&input, v.y.atan2(v.x), v.length());
-            actions.push([action.thrust(), action.yaw()]);
+            actions.push(SbmpcAdvice {
+                action: [action.thrust(), action.yaw()],
+                acting,
+            });
         }
         Ok(actions)
+    }
+
+    /// The distance to the nearest return of each of `agents`' last sonar ping, m: land
+    /// (and the enclosure walls, with `sensors_see_walls`), which the baselines do not
+    /// see; infinite where every ray is clear: where SB-MPC's advice is no guide (the
+    /// trainer's `expert_land_range`). An
+    /// index out of range is an error naming it.
+    pub fn nearest_land(&self, agents: &[usize]) -> Result<Vec<f64>, SimError> {
+        self.check_agents(agents)?;
+        let range = self.model.spec.sonar.range;
+        Ok(agents
+            .iter()
+            .map(|&i| {
+                self.agents[i]
+                    .sonar
+                    .iter()
+                    .filter(|r| r.hit)
+                    .map(|r| r.fraction * range)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect())
+    }
+
+    /// An error naming the first of `agents` that is not an agent's index.
+    fn check_agents(&self, agents: &[usize]) -> Result<(), SimError> {
+        let n = self.len();
+        match agents.iter().find(|&&i| i >= n) {
+            Some(&bad) => Err(SimError::invalid(
+                "agents",
+                format!("index {bad}: allowed 0 to {}", n - 1),
+            )),
+            None => Ok(()),
+        }
     }
 }

@@ -691,7 +691,12 @@ fn compile_pilot(
             radius,
             sensing,
             params,
-        } => colav(key, Planner::Sbmpc(params), sensing, speed, radius)?,
+        } => {
+            params
+                .validate()
+                .map_err(|e| SimError::invalid(format!("{key}.params"), e))?;
+            colav(key, Planner::Sbmpc(params), sensing, speed, radius)?
+        }
         ControllerSpec::Autopilot { speed, radius } => {
             if !(speed.is_finite() && speed >= 0.0 && radius.is_finite() && radius > 0.0) {
                 return Err(SimError::invalid(

@@ -19,6 +19,7 @@ from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 from ..train.export import export_policy
 from ..train.model import ActorCritic, RunningMeanStd
 from ..train.ppo_config import PPOConfig
+from ..train.trainer import expert_weights
 from .callbacks import AeolusCallbacks
 from .env import ENCOUNTER_ENV, SCENE_ENV, AeolusMultiAgentEnv
 from .learner import AeolusPPOLearner
@@ -112,6 +113,14 @@ def rllib_config(
 
         error = ConfigError(f"value_clip = {ppo.value_clip}: RLlib has no clip of the value update; allowed None")
         error.key = "value_clip"
+        raise error
+    if any(expert_weights(ppo)):
+        # The expert's actions are asked of the scene between the policy's decision and the
+        # step, which RLlib's env runners do not do.
+        from .._aeolus import ConfigError
+
+        error = ConfigError(f"expert_coef = {ppo.expert_coef}: only `python -m aeolus.train` has the expert; allowed 0")
+        error.key = "expert_coef"
         raise error
     config = (
         _Config()

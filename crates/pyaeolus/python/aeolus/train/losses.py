@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import torch
 
-__all__ = ["gae", "ppo_losses"]
+__all__ = ["gae", "imitation_loss", "ppo_losses"]
 
 
 def gae(
@@ -99,3 +99,19 @@ def ppo_losses(
         "approx_kl": approx_kl,
         "clip_fraction": clip_fraction,
     }
+
+
+def imitation_loss(
+    mean: torch.Tensor, target: torch.Tensor, mask: torch.Tensor, coef: float | Sequence[float]
+) -> torch.Tensor:
+    """The expert's pull on the policy's mean: Σ_k c_k·E_mask[(μ_k − a_k)²] over the
+    action means `mean` (N, K), the expert's actions `target` (N, K) and the decisions
+    `mask` (N,) where its advice counts; c_k = `coef` (one number for every action, or one
+    per action). 0 where the mask is empty."""
+    weight = torch.as_tensor(coef, dtype=mean.dtype)
+    m = mask.to(mean.dtype)
+    counted = m.sum()
+    if counted == 0:
+        return torch.zeros((), dtype=mean.dtype)
+    squared = (weight * (mean - target) ** 2).sum(-1)
+    return (squared * m).sum() / counted

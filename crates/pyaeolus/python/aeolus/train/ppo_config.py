@@ -53,6 +53,36 @@ class PPOConfig:
     (`aeolus_sim::training::traffic`)."""
     traffic_speed: float = 5.0
     """Cruise speed of the `sbmpc` traffic, m/s (the benchmark's target speed)."""
+    expert_coef: float | list[float] = 0.0
+    """Weight of an imitation loss toward the SB-MPC baseline's action, steered on the
+    learner's own radar as the benchmark's `sbmpc` (`Scene.sbmpc_actions`), computed for
+    every learner at every decision: E_mask[Σ_k c_k·(μ_k − a_k^SB-MPC)²] added to the
+    loss, c = expert_coef for every action or [c_thrust, c_yaw] one per action, the mask
+    leaving out decisions with land nearer than `expert_land_range` (the baseline sees
+    no land). 0: off. Why: PPO's fine-tuning left the shipped policy's turn at the start
+    of every leg where it was over five stages of reward changes (issue 17); a direct
+    target for the mean moves it, and with `expert_stand_on_range` the target holds
+    course for a vessel the learner stands on for (rule 17)."""
+    expert_scope: str = "all"
+    """Where the expert's advice counts (besides `expert_land_range`): `all` its every
+    decision, or `course_keeping` only those where it weighs no target (none within
+    its close distance, 300 m, and those it stands on for beyond `expert_stand_on_range`),
+    where its action is the waypoint helm's: the course kept by a vessel with no duty to
+    give way (rule 17(a)(i)), leaving the give-way decisions to PPO. Why: with `all`
+    the policy's mean yaw, regressed on SB-MPC's near bang-bang helm, came out a blur of
+    its turns and stopped keeping clear (tried: below 30 m in every `paper` case)."""
+    expert_speed: float | None = None
+    """The speed the expert plans at, m/s. None: each learner's own speed over ground
+    (at least 1 m/s), so that the baseline predicts the motion the learner has (a
+    learner at full thrust runs at about 11 m/s; advice planned at 5 m/s misjudges its
+    closing speeds: tried, the policy came out passing close)."""
+    expert_stand_on_range: float | None = 80.0
+    """The expert holds course and speed for a vessel it stands on for until that vessel
+    is this close, m (`SbmpcParams::stand_on_range`; the benchmark's late range). None:
+    the plain baseline, acting for every target."""
+    expert_land_range: float = 100.0
+    """Decisions with a sonar return nearer than this, m, are left out of the imitation
+    loss: where land or a wall is this near, the baseline's advice is no guide."""
     init: str | None = None
     """Start from this policy (fine-tuning): a trainer's `checkpoint.pt` (actor, critic,
     log-std and normalisation), an exported `policy.safetensors` (actor, log-std and

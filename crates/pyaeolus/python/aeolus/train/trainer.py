@@ -18,7 +18,7 @@ import torch
 from ..vector import VecEnv
 from .export import export_policy, load_policy
 from .interrupt import DeferredInterrupt
-from .losses import gae, ppo_losses
+from .losses import gae, imitation_loss, ppo_losses
 from .model import SQUASHES, ActorCritic, RunningMeanStd
 from .ppo_config import PPOConfig
 
@@ -57,6 +57,10 @@ class _Rollout:
     done: np.ndarray
     final: np.ndarray
     """Values of the final observations of truncated episodes (their bootstrap)."""
+    expert: np.ndarray
+    """The expert's action at each decision (`PPOConfig.expert_coef`; zeros without)."""
+    expert_mask: np.ndarray
+    """Whether the expert's action counts at each decision (False without an expert)."""
     returns: list[float] = field(default_factory=list)
     length_ratios: list[float] = field(default_factory=list)
     reached: int = 0
@@ -65,7 +69,17 @@ class _Rollout:
     @classmethod
     def empty(cls, steps: int, n: int, obs_size: int) -> _Rollout:
         z = lambda *shape: np.zeros(shape, dtype=np.float32)  # noqa: E731
-        return cls(z(steps, n, obs_size), z(steps, n, 2), z(steps, n), z(steps, n), z(steps, n), z(steps, n), z(steps, n))
+        return cls(
+            z(steps, n, obs_size),
+            z(steps, n, 2),
+            z(steps, n),
+            z(steps, n),
+            z(steps, n),
+            z(steps, n),
+            z(steps, n),
+            z(steps, n, 2),
+            np.zeros((steps, n), dtype=bool),
+        )
 
 
 class _Episodes:
@@ -113,19 +127,47 @@ def bound_weights(bound_coef: Any, actions: int = 2) -> list[float]:
     """`PPOConfig.bound_coef` as one weight per action ([thrust, yaw]): a number for every
     action, or a list of `actions` numbers; each finite and ≥ 0, else a `ConfigError`
     naming `bound_coef`."""
-    weights = list(bound_coef) if isinstance(bound_coef, (list, tuple)) else [bound_coef] * actions
+    return _action_weights(bound_coef, "bound_coef", actions)
+
+
+def _action_weights(value: Any, key: str, actions: int = 2) -> list[float]:
+    """A weight option (`bound_coef`, `expert_coef`) as one weight per action."""
+    weights = list(value) if isinstance(value, (list, tuple)) else [value] * actions
     ok = len(weights) == actions and all(
         isinstance(w, (int, float)) and not isinstance(w, bool) and math.isfinite(w) and w >= 0 for w in weights
     )
     if not ok:
-        from .._aeolus import ConfigError
-
-        error = ConfigError(
-            f"bound_coef = {bound_coef!r}: allowed a finite number ≥ 0, or a list of {actions} (thrust, yaw)"
-        )
-        error.key = "bound_coef"
-        raise error
+        _config_error(key, f"{key} = {value!r}: allowed a finite number ≥ 0, or a list of {actions} (thrust, yaw)")
     return [float(w) for w in weights]
+
+
+def _config_error(key: str, message: str) -> None:
+    from .._aeolus import ConfigError
+
+    error = ConfigError(message)
+    error.key = key
+    raise error
+
+
+#: Where the expert's advice counts (`PPOConfig.expert_scope`).
+EXPERT_SCOPES = ("all", "course_keeping")
+
+
+def expert_weights(config: PPOConfig) -> list[float]:
+    """`PPOConfig.expert_coef` as one weight per action, the expert's other settings
+    checked (each bad one a `ConfigError` naming it); all zero when the expert is off."""
+    weights = _action_weights(config.expert_coef, "expert_coef")
+    if config.expert_scope not in EXPERT_SCOPES:
+        _config_error("expert_scope", f"expert_scope {config.expert_scope!r}: allowed one of {', '.join(EXPERT_SCOPES)}")
+    v = config.expert_speed
+    if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 < v <= 50.0):
+        _config_error("expert_speed", f"expert_speed {v!r}: allowed (0, 50] m/s, or None (the learner's own)")
+    r = config.expert_stand_on_range
+    if r is not None and not (isinstance(r, (int, float)) and math.isfinite(r) and r >= 0.0):
+        _config_error("expert_stand_on_range", f"expert_stand_on_range {r!r}: allowed a distance ≥ 0 m, or None")
+    if not (math.isfinite(config.expert_land_range) and config.expert_land_range >= 0.0):
+        _config_error("expert_land_range", f"expert_land_range {config.expert_land_range}: allowed a distance ≥ 0 m")
+    return weights
 
 
 def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
@@ -167,6 +209,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
     learn = np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic
     buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1])
     actions = np.zeros((env.num_envs, 2))
+    use_expert = any(expert_weights(config))
     for t in range(steps):
         if stop is not None:
             stop.check()
@@ -179,6 +222,15 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
             value = model.value(xt)
         act = action.numpy()
         actions[learn] = np.clip(act, -1.0, 1.0)
+        if use_expert:
+            # The expert's advice on the state the policy acted in, before the step.
+            who = np.flatnonzero(learn)
+            advice, acting = env.sbmpc_advice(who, config.expert_speed, config.expert_stand_on_range)
+            buf.expert[t] = advice
+            counts = env.nearest_land(who) >= config.expert_land_range
+            if config.expert_scope == "course_keeping":
+                counts &= ~acting
+            buf.expert_mask[t] = counts
         if traffic is not None:
             actions[traffic] = _traffic_step(env, obs, traffic, config)
         next_obs, reward, term, trunc, info = env.step(actions)
@@ -223,7 +275,10 @@ def _advantages(buf: _Rollout, model, rms, config: PPOConfig, obs: np.ndarray):
 def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig, stop=None) -> dict[str, float]:
     """`epochs` passes of minibatch steps on the clipped objective; the last losses."""
     bound = bound_weights(config.bound_coef)
+    expert = expert_weights(config)
     flat = lambda a: a.reshape(a.shape[0] * a.shape[1], *a.shape[2:])  # noqa: E731
+    b_expert = torch.from_numpy(flat(buf.expert))
+    b_expert_mask = torch.from_numpy(flat(buf.expert_mask))
     b_obs = torch.from_numpy(flat(buf.obs))
     b_act = torch.from_numpy(flat(buf.act))
     b_logp = torch.from_numpy(flat(buf.logp))
@@ -257,6 +312,9 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
                 dist.mean,
                 bound,
             )
+            if any(expert):
+                losses["imitation_loss"] = imitation_loss(dist.mean, b_expert[idx], b_expert_mask[idx], expert)
+                losses["loss"] = losses["loss"] + losses["imitation_loss"]
             optimiser.zero_grad()
             losses["loss"].backward()
             # Actor and critic are clipped apart: the value loss, in squared returns, would
@@ -282,6 +340,8 @@ def _record(update: int, steps_done: int, total: int, elapsed: float, buf: _Roll
         # NaN, as the means above, where no episode ended: 0.0 would read as all failed.
         "success_rate": buf.reached / len(returns) if returns else float("nan"),
         **{f"reward/{k}": v / buf.rew.shape[0] for k, v in buf.term_sums.items()},
+        # The share of decisions the expert's advice counted in (0 without an expert).
+        "expert_share": float(buf.expert_mask.mean()),
         **stats,
     }
 
@@ -292,12 +352,15 @@ def _write_tensorboard(writer, record: dict[str, Any]) -> None:
         writer.add_scalar("Environment/Cumulative Reward", record["mean_return"], steps_done)
         writer.add_scalar("Environment/Episode Length Ratio", record["mean_length_ratio"], steps_done)
         writer.add_scalar("Environment/Waypoint Success Rate", record["success_rate"], steps_done)
-    for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction"):
-        writer.add_scalar(f"Losses/{k}", record[k], steps_done)
+    for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "imitation_loss"):
+        if k in record:
+            writer.add_scalar(f"Losses/{k}", record[k], steps_done)
     for k, v in record.items():
         if k.startswith("reward/"):
             writer.add_scalar(f"Reward/{k[7:]}", v, steps_done)
     writer.add_scalar("Throughput/steps_per_s", record["steps_per_s"], steps_done)
+    if "imitation_loss" in record:
+        writer.add_scalar("Expert/share", record["expert_share"], steps_done)
 
 
 def _open_run(out: str | None, resume: bool, model, optimiser, rms):
@@ -422,6 +485,7 @@ def train(
     a history of per-update statistics."""
     torch.manual_seed(config.seed)
     bound_weights(config.bound_coef)
+    expert_weights(config)
     check_traffic_helm(config)
     if config.threads:
         torch.set_num_threads(config.threads)
