@@ -519,6 +519,23 @@ def test_the_expert_pulls_the_policys_mean_toward_sbmpc_and_bad_settings_are_nam
     assert errors[5.0] < 0.5 * errors[0.0], errors
 
 
+def test_course_keeping_counts_only_the_decisions_where_sbmpc_weighs_no_target():
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import train
+
+    # One buffer, so that both runs collect the same decisions before any update. In a
+    # 200 m area the other vessel is within SB-MPC's close distance (300 m) once the
+    # radar tracks it: from then on it weighs a target, and before, none.
+    shares = {}
+    for scope in ("all", "course_keeping"):
+        env = aeolus.VecEnv({"grid": 1, "agents_per_area": 2, "islands": False, "sea": {"calm": {}},
+                             "area_size": 200.0, "min_waypoint_distance": 50.0})
+        ppo = PPOConfig(expert_coef=1.0, expert_scope=scope, hidden=[8], buffer_size=512, batch_size=256,
+                        total_steps=512, seed=2)
+        shares[scope] = train(env, ppo)["history"][-1]["expert_share"]
+    assert shares["all"] == 1.0 and 0.0 < shares["course_keeping"] < 1.0, shares
+
+
 def test_a_first_ctrl_c_waits_for_a_safe_point_and_a_second_interrupts_at_once():
     import os
     import signal
