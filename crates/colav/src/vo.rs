@@ -70,6 +70,51 @@ impl Default for VoParams {
     }
 }
 
+impl VoParams {
+    /// Checks every field: positive, finite distances and times (the stand-on time may be
+    /// 0), a heading step in (0, 180]°, a largest turn in [0, 180]°, speed factors in
+    /// [0, 1] and finite non-negative weights; the error names the field and what is
+    /// allowed. (A heading step of 0 would ask for infinitely many candidates.)
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("safety_radius", self.safety_radius),
+            ("horizon", self.horizon),
+            ("range", self.range),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v}: allowed a finite number > 0"));
+            }
+        }
+        let non_negative = [
+            ("stand_on_time", self.stand_on_time),
+            ("change_weight", self.change_weight),
+            ("slowdown_weight", self.slowdown_weight),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} = {v}: allowed a finite number ≥ 0"));
+            }
+        }
+        if !(self.heading_step_deg > 0.0 && self.heading_step_deg <= 180.0) {
+            let v = self.heading_step_deg;
+            return Err(format!("heading_step_deg = {v}: allowed (0, 180] degrees"));
+        }
+        if !(0.0..=180.0).contains(&self.max_turn_deg) {
+            let v = self.max_turn_deg;
+            return Err(format!("max_turn_deg = {v}: allowed [0, 180] degrees"));
+        }
+        if let Some(v) = self
+            .speed_factors
+            .iter()
+            .find(|f| !(0.0..=1.0).contains(*f))
+        {
+            return Err(format!("speed_factors: {v} allowed in [0, 1]"));
+        }
+        Ok(())
+    }
+}
+
 /// What a candidate velocity meets: the first time it enters a safety radius or breaks a
 /// COLREG side constraint (counted as entering at once), if it does, and a penalty added
 /// to its cost.

@@ -193,6 +193,34 @@ fn sbmpc_weighs_the_close_targets_less_those_it_stands_on_for_beyond_its_range()
 }
 
 #[test]
+fn bad_velocity_obstacle_parameters_name_the_field() {
+    assert!(VoParams::default().validate().is_ok());
+    let bad = |f: fn(&mut VoParams)| {
+        let mut p = VoParams::default();
+        f(&mut p);
+        p.validate().unwrap_err()
+    };
+    assert!(bad(|p| p.heading_step_deg = 0.0).contains("heading_step_deg"));
+    assert!(bad(|p| p.heading_step_deg = f64::NAN).contains("heading_step_deg"));
+    assert!(bad(|p| p.max_turn_deg = -1.0).contains("max_turn_deg"));
+    assert!(bad(|p| p.safety_radius = 0.0).contains("safety_radius"));
+    assert!(bad(|p| p.horizon = f64::INFINITY).contains("horizon"));
+    assert!(bad(|p| p.stand_on_time = -1.0).contains("stand_on_time"));
+    assert!(bad(|p| p.slowdown_weight = f64::NAN).contains("slowdown_weight"));
+    assert!(bad(|p| p.speed_factors[4] = 1.5).contains("speed_factors"));
+    // The edges allowed: no stand-on wait, no turn, a single step.
+    let mut edge = VoParams {
+        stand_on_time: 0.0,
+        max_turn_deg: 0.0,
+        heading_step_deg: 180.0,
+        ..VoParams::default()
+    };
+    assert!(edge.validate().is_ok());
+    edge.max_turn_deg = 180.0;
+    assert!(edge.validate().is_ok());
+}
+
+#[test]
 fn bad_sbmpc_parameters_name_the_field() {
     assert!(SbmpcParams::default().validate().is_ok());
     for (p, field) in [

@@ -679,13 +679,18 @@ fn compile_pilot(
             radius,
             sensing,
             params,
-        } => colav(
-            key,
-            Planner::VelocityObstacle(params),
-            sensing,
-            speed,
-            radius,
-        )?,
+        } => {
+            params
+                .validate()
+                .map_err(|e| SimError::invalid(format!("{key}.params"), e))?;
+            colav(
+                key,
+                Planner::VelocityObstacle(params),
+                sensing,
+                speed,
+                radius,
+            )?
+        }
         ControllerSpec::Sbmpc {
             speed,
             radius,
