@@ -88,8 +88,8 @@ pub struct SbmpcParams {
     /// (b)). Default `None`: every close target counts, as Johansen's SB-MPC, which acts
     /// for a stand-on target as soon as its predicted distance falls under d_safe (the
     /// benchmark's rule 17 fails in every stand-on encounter for it). The benchmark's
-    /// `sbmpc_stand_on` sets 75: inside its late range of 80 m between centres, as a
-    /// radar track's distance is to the hull.
+    /// `sbmpc_stand_on` sets 80 (on the radar, to the hull): its first manoeuvre then
+    /// comes at about 73 m between centres, inside the late range of 80 m.
     pub stand_on_range: Option<f64>,
 }
 
@@ -211,7 +211,19 @@ pub fn choose(
     last: Behaviour,
     p: &SbmpcParams,
 ) -> Behaviour {
-    let near = counted(own, targets, p);
+    choose_among(own, &counted(own, targets, p), course, speed, last, p)
+}
+
+/// [`choose`] among targets already [`counted`] (for a caller that also needs to know
+/// whether any was).
+pub fn choose_among(
+    own: &Vessel,
+    near: &[(&Vessel, bool)],
+    course: f64,
+    speed: f64,
+    last: Behaviour,
+    p: &SbmpcParams,
+) -> Behaviour {
     if near.is_empty() {
         return Behaviour::default();
     }

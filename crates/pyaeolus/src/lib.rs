@@ -273,13 +273,7 @@ impl Scene {
         speed: Option<f64>,
         stand_on_range: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let indices = self.indices(&agents)?;
-        let actions = self
-            .scene
-            .sbmpc_actions(&indices, speed, stand_on_range)
-            .map_err(|e| sim_error(py, e))?;
-        let flat: Vec<f64> = actions.iter().flatten().copied().collect();
-        PyArray1::from_vec(py, flat).reshape([actions.len(), 2])
+        Ok(self.sbmpc_advice(py, agents, speed, stand_on_range)?.0)
     }
 
     /// `sbmpc_actions` with, for each agent, whether SB-MPC weighed any target: (actions

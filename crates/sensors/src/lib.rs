@@ -47,6 +47,6 @@ pub use camera::{
 pub use error::SensorError;
 pub use radar::{RadarMode, RadarSpec, RadarState, Track, radar_step};
 pub use scene::{Obstacle, SensorScene, VesselTarget};
-pub use sonar::{SonarReturn, SonarSpec, sonar_scan};
+pub use sonar::{SonarReturn, SonarSpec, nearest_hit, sonar_scan};
 pub use terrain::TerrainCells;
 pub use weather::Weather;

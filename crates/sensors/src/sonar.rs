@@ -94,6 +94,16 @@ impl SonarReturn {
     }
 }
 
+/// The distance to the nearest hit among `returns` of a sonar of range `range` (m),
+/// ζ_frac·D_Sonar; infinite where no ray met anything.
+pub fn nearest_hit(returns: &[SonarReturn], range: f64) -> f64 {
+    returns
+        .iter()
+        .filter(|r| r.hit)
+        .map(|r| r.fraction * range)
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Casts every ray of `spec` from `origin` (the centre of gravity, world frame) for a vessel
 /// heading `heading` (rad counterclockwise from east) against the scene's static
 /// obstacles; `out` is cleared and receives N_rays returns in ray order.

@@ -390,12 +390,7 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
             .then(|| input.to_waypoint.y.atan2(input.to_waypoint.x)),
         // Read by the course-keeping term only: no pass over the rays without it.
         land: if params.colreg.keep_weight != 0.0 {
-            input
-                .sonar
-                .iter()
-                .filter(|r| r.hit)
-                .map(|r| r.fraction * input.sonar_range)
-                .fold(f64::INFINITY, f64::min)
+            aeolus_sensors::nearest_hit(input.sonar, input.sonar_range)
         } else {
             f64::INFINITY
         },

@@ -20,6 +20,7 @@ use crate::world::colav_pilot::tracked_vessels;
 use crate::world::controller::{Helm, bearing};
 use aeolus_colav::Vessel;
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
+use aeolus_sensors::nearest_hit;
 
 /// The least speed SB-MPC plans at when asked to plan at the vessel's own speed, m/s: a
 /// vessel at rest still has a course to steer for.
@@ -102,8 +103,8 @@ impl TrainingScene {
             let course = bearing(position.to_array(), agent.waypoint.to_array());
             let pilot = &mut agent.traffic;
             let speed = speed.unwrap_or(velocity.length().max(MIN_PLANNING_SPEED));
-            let acting = !sbmpc::counted(&own, &others, &params).is_empty();
-            let b = sbmpc::choose(&own, &others, course, speed, pilot.last, &params);
+            let near = sbmpc::counted(&own, &others, &params);
+            let b = sbmpc::choose_among(&own, &near, course, speed, pilot.last, &params);
             pilot.last = b;
             let v = b.velocity(course, speed);
             let input = ControllerInput {
@@ -116,7 +117,7 @@ impl TrainingScene {
             let action = pilot.helm.steer(&input, v.y.atan2(v.x), v.length());
             actions.push(SbmpcAdvice {
                 action: [action.thrust(), action.yaw()],
-                acting,
+                acting: !near.is_empty(),
             });
         }
         Ok(actions)
@@ -125,21 +126,13 @@ impl TrainingScene {
     /// The distance to the nearest return of each of `agents`' last sonar ping, m: land
     /// (and the enclosure walls, with `sensors_see_walls`), which the baselines do not
     /// see; infinite where every ray is clear: where SB-MPC's advice is no guide (the
-    /// trainer's `expert_land_range`). An
-    /// index out of range is an error naming it.
+    /// trainer's `expert_land_range`). An index out of range is an error naming it.
     pub fn nearest_land(&self, agents: &[usize]) -> Result<Vec<f64>, SimError> {
         self.check_agents(agents)?;
         let range = self.model.spec.sonar.range;
         Ok(agents
             .iter()
-            .map(|&i| {
-                self.agents[i]
-                    .sonar
-                    .iter()
-                    .filter(|r| r.hit)
-                    .map(|r| r.fraction * range)
-                    .fold(f64::INFINITY, f64::min)
-            })
+            .map(|&i| nearest_hit(&self.agents[i].sonar, range))
             .collect())
     }
 
