@@ -10,7 +10,7 @@ import os
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 import torch
@@ -141,7 +141,8 @@ def _action_weights(value: Any, key: str, actions: int = 2) -> list[float]:
     return [float(w) for w in weights]
 
 
-def _config_error(key: str, message: str) -> None:
+def _config_error(key: str, message: str) -> NoReturn:
+    """Raises a `ConfigError` naming `key`."""
     from .._aeolus import ConfigError
 
     error = ConfigError(message)
@@ -183,16 +184,10 @@ TRAFFIC_HELMS = ("waypoint", "sbmpc")
 def check_traffic_helm(config: PPOConfig) -> None:
     """A `traffic_helm` not in `TRAFFIC_HELMS`, or an `sbmpc` traffic speed outside
     (0, 50] m/s, is a `ConfigError` naming it."""
-    from .._aeolus import ConfigError
-
     if config.traffic_helm not in TRAFFIC_HELMS:
-        error = ConfigError(f"traffic_helm {config.traffic_helm!r}: allowed one of {', '.join(TRAFFIC_HELMS)}")
-        error.key = "traffic_helm"
-        raise error
+        _config_error("traffic_helm", f"traffic_helm {config.traffic_helm!r}: allowed one of {', '.join(TRAFFIC_HELMS)}")
     if config.traffic_helm == "sbmpc" and not (math.isfinite(config.traffic_speed) and 0.0 < config.traffic_speed <= 50.0):
-        error = ConfigError(f"traffic_speed {config.traffic_speed}: allowed (0, 50] m/s")
-        error.key = "traffic_speed"
-        raise error
+        _config_error("traffic_speed", f"traffic_speed {config.traffic_speed}: allowed (0, 50] m/s")
 
 
 def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig) -> np.ndarray:
@@ -210,6 +205,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
     buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1])
     actions = np.zeros((env.num_envs, 2))
     use_expert = any(expert_weights(config))
+    learners = np.flatnonzero(learn)
     for t in range(steps):
         if stop is not None:
             stop.check()
@@ -224,10 +220,9 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
         actions[learn] = np.clip(act, -1.0, 1.0)
         if use_expert:
             # The expert's advice on the state the policy acted in, before the step.
-            who = np.flatnonzero(learn)
-            advice, acting = env.sbmpc_advice(who, config.expert_speed, config.expert_stand_on_range)
+            advice, acting = env.sbmpc_advice(learners, config.expert_speed, config.expert_stand_on_range)
             buf.expert[t] = advice
-            counts = env.nearest_land(who) >= config.expert_land_range
+            counts = env.nearest_land(learners) >= config.expert_land_range
             if config.expert_scope == "course_keeping":
                 counts &= ~acting
             buf.expert_mask[t] = counts
