@@ -273,12 +273,21 @@ impl Scene {
         speed: Option<f64>,
         stand_on_range: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(self.sbmpc_advice(py, agents, speed, stand_on_range)?.0)
+        let indices = self.indices(&agents)?;
+        let actions = self
+            .scene
+            .sbmpc_actions(&indices, speed, stand_on_range)
+            .map_err(|e| sim_error(py, e))?;
+        let flat: Vec<f64> = actions.iter().flatten().copied().collect();
+        PyArray1::from_vec(py, flat).reshape([actions.len(), 2])
     }
 
-    /// `sbmpc_actions` with, for each agent, whether SB-MPC weighed any target: (actions
-    /// float64 (len(agents), 2), acting bool (len(agents),)); where it weighed none, its
-    /// action is the waypoint helm's (`TrainingScene::sbmpc_advice`).
+    /// What `sbmpc_actions` would do now, from the present state alone (SB-MPC's last
+    /// behaviour taken as the nominal one, its helm's integrals as zero: the trainer's
+    /// imitation target, which the learner does not execute), with, for each agent,
+    /// whether SB-MPC weighed any target: (actions float64 (len(agents), 2), acting bool
+    /// (len(agents),)); where it weighed none, its action is the waypoint helm's
+    /// (`TrainingScene::sbmpc_advice`).
     #[pyo3(signature = (agents, speed, stand_on_range = None))]
     fn sbmpc_advice<'py>(
         &mut self,

@@ -108,3 +108,21 @@ def test_the_imitation_loss_is_the_weighted_squared_error_over_the_counted_decis
     one = imitation_loss(mean.detach(), target, mask, 1.0)
     assert one.item() == pytest.approx((0.16 + 1.0 + 1.0) / 2)
     assert imitation_loss(mean.detach(), target, torch.zeros(3, dtype=torch.bool), 1.0).item() == 0.0
+
+
+def test_the_policy_weight_scales_the_surrogate_alone():
+    # Ratio 1.05 inside the clip with A = 2: surrogate −2.1; value error (1 − 3)² = 4,
+    # ½·4 = 2 at value_coef 1; entropy 0.5 at 0.1.
+    new = torch.log(torch.tensor([1.05])).requires_grad_()
+    z = torch.zeros(1)
+    args = (new, z, torch.tensor([2.0]), torch.tensor([1.0]), z, torch.tensor([3.0]), torch.tensor([0.5]), 0.2, None, 0.1, 1.0)
+    full = ppo_losses(*args)
+    half = ppo_losses(*args, policy_coef=0.5)
+    none = ppo_losses(*args, policy_coef=0.0)
+    assert torch.isclose(full["loss"], torch.tensor(-2.1 + 2.0 - 0.05))
+    assert torch.isclose(half["loss"], torch.tensor(-1.05 + 2.0 - 0.05))
+    assert torch.isclose(none["loss"], torch.tensor(2.0 - 0.05))
+    # The surrogate is still reported whole, and with weight 0 gives no gradient.
+    assert torch.isclose(none["policy_loss"], full["policy_loss"])
+    none["loss"].backward()
+    assert float(new.grad[0]) == 0.0

@@ -125,6 +125,8 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/lone.toml",
         "own_motion/keep.toml",
         "own_motion/expert.toml",
+        "course/imitate.toml",
+        "course/colav.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -385,6 +387,9 @@ def test_traffic_agents_steer_for_their_waypoints_and_are_not_trained_on(tmp_pat
     obs[:, 1] = [-0.5, 0.1, 0.0]
     np.testing.assert_allclose(traffic_actions(obs, PPOConfig(traffic_thrust=0.2)),
                                [[0.2, -1.0], [0.2, 0.4], [0.2, 0.0]], rtol=1e-6)
+    # With course steering the waypoint's course is the offset 0, whatever β.
+    np.testing.assert_array_equal(traffic_actions(obs, PPOConfig(traffic_thrust=0.2), course=True),
+                                  [[0.2, 0.0]] * 3)
     # One learner and one traffic vessel: the decisions counted are the learner's only.
     config = tmp_path / "scene.toml"
     config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n[ppo]\ntraffic = 1\n')
@@ -450,7 +455,12 @@ def test_the_scene_gives_sbmpc_advice_that_stands_on_and_the_nearest_land():
     assert e.value.key == "agents"
     # The advice: the same actions, and whether SB-MPC weighed a target. The two vessels
     # of a meeting at rest have no relative motion to weigh; far off, none is close.
+    # The advice remembers nothing (SB-MPC's last behaviour taken as the nominal one, its
+    # helm's integrals as zero), so that on a fresh episode, where the traffic's memory is
+    # that too, it is the traffic's action, and asking twice gives the same.
+    env.reset(seed=0)
     actions, acting = env.sbmpc_advice([0, 1], 5.0, 80.0)
+    assert np.array_equal(actions, env.sbmpc_advice([0, 1], 5.0, 80.0)[0])
     assert np.array_equal(actions, env.sbmpc_actions([0, 1], 5.0, 80.0)) and acting.dtype == bool
     islands = aeolus.VecEnv({"grid": 2, "agents_per_area": 2, "sea": {"calm": {}}})
     islands.reset(seed=0)
@@ -466,6 +476,30 @@ def test_the_scene_gives_sbmpc_advice_that_stands_on_and_the_nearest_land():
         assert np.allclose(land, hits, rtol=1e-5, atol=1e-3)
         seen += int(np.isfinite(land).sum())
     assert seen > 0, "no agent came within sonar range of its island"
+
+
+def test_with_course_steering_the_advice_is_sbmpcs_course_offset():
+    from aeolus.train.trainer import steers_by_course
+
+    # One vessel to an area: nothing to weigh, so SB-MPC's behaviour is the nominal one,
+    # the waypoint's course, which is the course offset 0 exactly; by yaw the same advice
+    # is the helm's turn toward the waypoint.
+    scene = {"grid": 2, "agents_per_area": 1, "islands": False, "sea": {"calm": {}}}
+    by_course = aeolus.VecEnv({**scene, "action": {"steering": "course"}})
+    by_yaw = aeolus.VecEnv(scene)
+    assert steers_by_course(json.loads(by_course.scene.config_json()))
+    assert not steers_by_course(json.loads(by_yaw.scene.config_json()))
+    for env in (by_course, by_yaw):
+        env.reset(seed=3)
+    course, acting = by_course.sbmpc_advice(np.arange(4), 5.0, 80.0)
+    yaw, _ = by_yaw.sbmpc_advice(np.arange(4), 5.0, 80.0)
+    assert not acting.any()
+    assert np.array_equal(course[:, 1], np.zeros(4))
+    assert np.abs(yaw[:, 1]).max() > 0.1  # the spawn headings are random, the waypoints too
+    np.testing.assert_array_equal(course[:, 0], yaw[:, 0])  # the same speed loop
+    with pytest.raises(aeolus.ConfigError) as e:
+        aeolus.VecEnv({**scene, "action": {"steering": "rudder"}})
+    assert "rudder" in str(e.value)
 
 
 def test_the_expert_pulls_the_policys_mean_toward_sbmpc_and_bad_settings_are_named(tmp_path):

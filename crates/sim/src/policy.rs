@@ -7,7 +7,7 @@ use aeolus_sensors::{RadarSpec, SonarSpec};
 use safetensors::SafeTensors;
 use safetensors::tensor::Dtype;
 
-use crate::task::{LAYOUT_VERSION, ObservationLayout, ObservationSpec};
+use crate::task::{ActionSpec, LAYOUT_VERSION, ObservationLayout, ObservationSpec};
 use crate::training::TrainingSpec;
 
 include!(concat!(env!("OUT_DIR"), "/builtin_policies.rs"));
@@ -46,6 +46,9 @@ pub struct PolicySensors {
     pub observation: ObservationSpec,
     /// Physics steps per decision. Default 5.
     pub decision_period: usize,
+    /// What its actions command: thrust and yaw (the paper's, and every file without the
+    /// key), or thrust and a course offset for a heading loop.
+    pub action: ActionSpec,
 }
 
 impl Default for PolicySensors {
@@ -62,6 +65,7 @@ impl PolicySensors {
             radar: spec.radar,
             observation: spec.observation,
             decision_period: spec.decision_period,
+            action: spec.action,
         }
     }
 

@@ -35,14 +35,25 @@ fn steering_policy_meta(
     rays: usize,
     extra: Vec<(String, String)>,
 ) -> Vec<u8> {
+    affine_policy(version, [thrust, 0.0], 4.0, rays, extra)
+}
+
+/// The policy [thrust, second + gain·β], exactly.
+fn affine_policy(
+    version: u32,
+    [thrust, second]: [f32; 2],
+    gain: f32,
+    rays: usize,
+    extra: Vec<(String, String)>,
+) -> Vec<u8> {
     let len = ObservationLayout::new(rays, &ObservationSpec::default()).len;
     let a = 0.5f32;
     let mut w0 = vec![0.0f32; 2 * len];
     w0[1] = a; // row 0 reads β (index 1)
     w0[len + 1] = -a;
     let b0 = vec![0.0f32; 2];
-    let w1 = vec![0.0, 0.0, 4.0 / a, -4.0 / a];
-    let b1 = vec![thrust, 0.0];
+    let w1 = vec![0.0, 0.0, gain / a, -gain / a];
+    let b1 = vec![thrust, second];
     let mean = vec![0.0f32; len];
     let var = vec![1.0f32; len];
     let data = [
@@ -297,4 +308,70 @@ fn an_unknown_builtin_policy_lists_the_shipped_ones() {
         let p = Policy::open(&format!("builtin:{name}"), Path::new(".")).unwrap();
         assert_eq!(p.observation_length(), p.sensors.layout().len);
     }
+}
+
+#[test]
+fn a_course_steering_policy_is_held_on_its_course_by_the_heading_loop() {
+    use aeolus_sim::task::{ActionSpec, Steering};
+    // A policy trained with `[action] steering = "course"` (its file's scene says so): its
+    // constant second action −0.5 is a course 45° to starboard of the waypoint's bearing,
+    // which the pilot's heading loop holds; read as a yaw, the same −0.5 is a steady turn.
+    let scene = |steering| {
+        let spec = TrainingSpec {
+            action: ActionSpec {
+                steering,
+                ..ActionSpec::default()
+            },
+            ..TrainingSpec::default()
+        };
+        vec![("scene".to_string(), serde_json::to_string(&spec).unwrap())]
+    };
+    let dir = std::env::temp_dir().join(format!("aeolus-policy-course-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, steering) in [("course", Steering::Course), ("yaw", Steering::Yaw)] {
+        let bytes = affine_policy(LAYOUT_VERSION, [0.5, -0.5], 0.0, 50, scene(steering));
+        assert_eq!(
+            Policy::from_bytes(&bytes, file)
+                .unwrap()
+                .sensors
+                .action
+                .steering,
+            steering
+        );
+        std::fs::write(dir.join(format!("{file}.safetensors")), bytes).unwrap();
+    }
+    let headings = |file: &str| {
+        let spec = policy_trial(
+            &format!("{file}.safetensors"),
+            None,
+            40.0,
+            vec![[5000.0, 0.0]],
+        );
+        let model = aeolus_sim::world::WorldModel::compile(&spec, &dir).unwrap();
+        let mut world = aeolus_sim::world::World::new(model.clone(), 0).unwrap();
+        let mut pilots = aeolus_sim::world::Pilots::new(&model);
+        let mut out = Vec::new();
+        for _ in 0..2000 {
+            pilots.act(&mut world);
+            world.step();
+            let p = world.centre_of_gravity(0).truncate();
+            let bearing = (-p.y).atan2(5000.0 - p.x);
+            let off = world.heading(0) - bearing;
+            out.push(off.sin().atan2(off.cos()).to_degrees());
+        }
+        out
+    };
+    let course = headings("course");
+    assert!(
+        course[1500..].iter().all(|o| (o + 45.0).abs() < 3.0),
+        "{:?}",
+        &course[1500..1505]
+    );
+    let yaw = headings("yaw");
+    let spread = yaw.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - yaw.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 300.0, "{spread}");
+    // A file without the key steers by yaw, as every file before the option.
+    let plain = Policy::from_bytes(&steering_policy(LAYOUT_VERSION), "plain").unwrap();
+    assert_eq!(plain.sensors.action.steering, Steering::Yaw);
 }

@@ -1,15 +1,23 @@
 //! `TrainingScene::sbmpc_actions`: traffic steered by the SB-MPC baseline keeps clear of
-//! a vessel that does not, where traffic on a plain waypoint helm meets it.
+//! a vessel that does not, where traffic on a plain waypoint helm meets it; in a scene of
+//! either steering (`[action] steering`), its advice in that scene's action space.
 
 use std::path::Path;
 
+use aeolus_sim::task::{ActionSpec, Steering};
 use aeolus_sim::training::{TrainingScene, TrainingSpec};
 use aeolus_sim::world::SeaSpec;
 use glam::DVec3;
 
-/// Agent `i` steered straight for its waypoint at about 5 m/s, blind to everyone.
+/// Agent `i` steered straight for its waypoint at about 5 m/s, blind to everyone: by its
+/// yaw, or with course steering by the course offset 0 (the scene's heading loop then
+/// steers).
 fn straight(scene: &TrainingScene, i: usize) -> [f64; 2] {
     let s = scene.world.body_state(i);
+    if scene.model.spec.action.steering == Steering::Course {
+        let speed = s.linear_velocity.truncate().length();
+        return [(0.1 + 0.5 * (5.0 - speed)).clamp(-1.0, 1.0), 0.0];
+    }
     let fwd = (s.orientation * DVec3::X).truncate();
     let to = scene.agents[i].waypoint - scene.world.centre_of_gravity(i).truncate();
     let error = fwd.perp_dot(to).atan2(fwd.dot(to));
@@ -23,9 +31,13 @@ fn straight(scene: &TrainingScene, i: usize) -> [f64; 2] {
 /// The closest approach of the two vessels of an area in each episode of its first that
 /// began as a meeting (its waypoint drawn to meet the other's way, `encounters` = 1), m,
 /// over 600 s in each of four areas: the first straight for its waypoints, the second on
-/// SB-MPC at 5 m/s (`sbmpc`) or straight too.
-fn closest_approaches(sbmpc: bool) -> Vec<f64> {
+/// SB-MPC at 5 m/s (`sbmpc`) or straight too, every action by `steering`.
+fn closest_approaches(sbmpc: bool, steering: Steering) -> Vec<f64> {
     let spec = TrainingSpec {
+        action: ActionSpec {
+            steering,
+            ..ActionSpec::default()
+        },
         grid: 2,
         agents_per_area: 2,
         islands: false,
@@ -77,17 +89,27 @@ fn closest_approaches(sbmpc: bool) -> Vec<f64> {
 #[test]
 fn sbmpc_traffic_keeps_clear_where_blind_traffic_meets() {
     let near = |d: &[f64]| d.iter().filter(|&&d| d < 30.0).count();
-    let blind = closest_approaches(false);
-    let kept = closest_approaches(true);
-    assert!(blind.len() >= 3 && kept.len() >= 3, "{blind:?} {kept:?}");
-    // Blind, most meetings come inside the benchmark's safe distance (30 m); with
-    // SB-MPC (its safety distance is 50 m) few do, and none collides.
-    assert!(2 * near(&blind) > blind.len(), "blind: {blind:?}");
-    assert!(
-        4 * near(&kept) <= kept.len(),
-        "kept: {kept:?}, blind: {blind:?}"
-    );
-    assert!(kept.iter().all(|&d| d > 10.0), "kept: {kept:?}");
+    // With course steering the blind vessels' action is the offset 0 and SB-MPC's its
+    // chosen course offset: the same meetings, held by the scene's heading loop.
+    for steering in [Steering::Yaw, Steering::Course] {
+        let blind = closest_approaches(false, steering);
+        let kept = closest_approaches(true, steering);
+        assert!(blind.len() >= 3 && kept.len() >= 3, "{blind:?} {kept:?}");
+        // Blind, most meetings come inside the benchmark's safe distance (30 m); with
+        // SB-MPC (its safety distance is 50 m) few do, and none collides.
+        assert!(
+            2 * near(&blind) > blind.len(),
+            "{steering:?} blind: {blind:?}"
+        );
+        assert!(
+            4 * near(&kept) <= kept.len(),
+            "{steering:?} kept: {kept:?}, blind: {blind:?}"
+        );
+        assert!(
+            kept.iter().all(|&d| d > 10.0),
+            "{steering:?} kept: {kept:?}"
+        );
+    }
 }
 
 #[test]

@@ -403,3 +403,69 @@ fn a_sea_restarted_in_place_replays_the_sea_built_afresh() {
         "the rebuilt sea differs from the constructor's"
     );
 }
+
+#[test]
+fn a_course_action_holds_its_offset_from_the_waypoints_bearing() {
+    use aeolus_sim::task::{ActionSpec, Steering};
+    // Course steering: the second action a is a course a·60° off the waypoint's bearing
+    // (negative to starboard), held by the scene's heading loop. With the waypoint far
+    // off, after 30 s each vessel's heading sits at that offset from the bearing, within
+    // the loop's few degrees; under yaw steering the same action is a steady turn.
+    let heading_off = |steering, a: f64| {
+        let spec = TrainingSpec {
+            area_size: 5000.0,
+            max_steps: Some(100_000),
+            action: ActionSpec {
+                steering,
+                course_range_deg: 60.0,
+            },
+            ..calm_single()
+        };
+        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+        let here = scene.world.centre_of_gravity(0).truncate();
+        scene.agents[0].waypoint = here + DVec2::new(0.0, 2000.0);
+        let mut batch = scene.new_batch();
+        let mut offs = Vec::new();
+        for _ in 0..300 {
+            scene.step(&[[0.4, a]], &mut batch).unwrap();
+            let p = scene.world.centre_of_gravity(0).truncate();
+            let to = scene.agents[0].waypoint - p;
+            let h = scene.world.heading(0);
+            let off = (h - to.y.atan2(to.x))
+                .sin()
+                .atan2((h - to.y.atan2(to.x)).cos());
+            offs.push(off.to_degrees());
+        }
+        offs
+    };
+    for a in [-0.75, 0.0, 0.5] {
+        let offs = heading_off(Steering::Course, a);
+        let last = &offs[250..];
+        assert!(
+            last.iter().all(|o| (o - 60.0 * a).abs() < 3.0),
+            "a = {a}: {:?}",
+            &last[..5]
+        );
+    }
+    // By yaw, 0.5 keeps turning: its heading goes all the way round the bearing.
+    let turning = heading_off(Steering::Yaw, 0.5);
+    let spread = turning.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - turning.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 300.0, "{spread}");
+}
+
+#[test]
+fn a_course_range_out_of_bounds_is_named() {
+    use aeolus_sim::task::ActionSpec;
+    let spec = TrainingSpec {
+        action: ActionSpec {
+            course_range_deg: 0.0,
+            ..ActionSpec::default()
+        },
+        ..calm_single()
+    };
+    let e = TrainingScene::new(&spec, Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("action.course_range_deg"), "{e}");
+}

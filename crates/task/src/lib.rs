@@ -3,7 +3,8 @@
 //! The navigation and collision-avoidance task of the paper's sections 3.A.ii, 3.D and 3.E,
 //! as pure functions of what a vessel senses: what an agent observes (eq. 42-47,
 //! [`observe`]), how it is rewarded each step (eq. 48-63, [`step_reward`], every term by
-//! name) and how its episode ends (eq. 32 and 49, [`outcome`] and [`terminal_reward`]).
+//! name), how its episode ends (eq. 32 and 49, [`outcome`] and [`terminal_reward`]) and
+//! what its actions command ([`ActionSpec`]: the paper's thrust and yaw, or a course).
 //! Nothing here holds state or knows the world: the training scene and the controllers
 //! call these functions with what they read of it.
 //!
@@ -27,12 +28,14 @@
 
 #![warn(missing_docs)]
 
+pub mod action;
 pub mod error;
 pub mod observation;
 pub mod outcome;
 pub mod reward;
 pub mod shaping;
 
+pub use action::{ActionSpec, Steering};
 pub use error::ParamError;
 pub use observation::{
     LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, Slice, YAW_RATE_SCALE,

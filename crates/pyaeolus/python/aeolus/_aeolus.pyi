@@ -81,7 +81,10 @@ class Scene:
     def sbmpc_advice(
         self, agents: npt.NDArray[np.int64], speed: float | None, stand_on_range: float | None = None
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
-        """`sbmpc_actions` and, per agent, whether SB-MPC weighed any target (False: the waypoint helm's action)."""
+        """What `sbmpc_actions` would do now, from the present state alone (no last behaviour, no helm
+        integrals: the trainer's imitation target), and, per agent, whether SB-MPC weighed any target
+        (False: the waypoint helm's action). In a course-steering scene (`[action] steering =
+        "course"`) the second action is SB-MPC's course offset."""
     def nearest_land(self, agents: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
         """The distance to the nearest return of each agent's last sonar ping, m (inf: none)."""
     def render(self, pixels: int = 400, area: int | None = None) -> npt.NDArray[np.uint8]:

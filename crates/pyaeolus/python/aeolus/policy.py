@@ -2,8 +2,11 @@
 `load_policy("runs/colav/policy.safetensors")` (one of yours), run by the native MLP.
 
 The loaded policy is a callable from one observation (or a batch) of the layout it was
-trained on to its deterministic action (thrust, yaw) in [-1, 1]; `aeolus.eval.evaluate`
-runs it natively, cases in parallel, with the sensors it was trained with.
+trained on to its deterministic action in [-1, 1]: (thrust, yaw), or for a policy trained
+with `[action] steering = "course"` (`LoadedPolicy.steering`) (thrust, course offset from
+the waypoint's bearing over the course range), which a heading loop turns into a yaw;
+`aeolus.eval.evaluate` runs it natively, cases in parallel, with the sensors and the
+steering it was trained with.
 """
 
 from __future__ import annotations
@@ -38,6 +41,13 @@ class LoadedPolicy:
         encounters...), or None for a file written before it was recorded."""
         text = self.native.scene_json
         return None if text is None else json.loads(text)
+
+    @property
+    def steering(self) -> str:
+        """What its second action commands: `"yaw"` (the paper's, and every file that does
+        not say) or `"course"` (an offset from the waypoint's bearing)."""
+        scene = self.scene or {}
+        return str(scene.get("action", {}).get("steering", "yaw"))
 
     def __call__(self, observations: npt.ArrayLike) -> np.ndarray:
         """The action (2,) for one observation, or the actions (n, 2) for n."""

@@ -17,13 +17,16 @@ use rayon::prelude::*;
 use super::encounters;
 use super::spec::{Autoreset, TrainingSpec};
 use crate::error::SimError;
+use crate::task::Steering;
 use crate::task::{
     EncounterMemory, EpisodeStatus, ObservationInput, ObservationLayout, Outcome, OwnMotion,
     RewardInput, RewardTerms, observe, outcome, step_reward, terminal_reward, update_situations,
 };
 use crate::terrain::IslandSpec;
+use crate::world::controller::{Helm, bearing};
 use crate::world::{
-    ControllerSpec, RegionSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec, World, WorldModel,
+    ControllerInput, ControllerSpec, RegionSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec,
+    World, WorldModel,
 };
 
 /// One agent's episode and sensors (the data; the task's functions are pure).
@@ -71,6 +74,9 @@ pub struct Agent {
     /// Its SB-MPC pilot's scratch, where the trainer steers it as traffic
     /// ([`TrainingScene::sbmpc_actions`]); reset with every episode.
     pub traffic: super::TrafficPilot,
+    /// The heading loop that holds its course action (`[action] steering = "course"`);
+    /// reset with every episode.
+    pub course_helm: Helm,
 }
 
 /// Per-agent totals over a run, for logs and the `train-scene` summary.
@@ -369,6 +375,7 @@ fn spawn_agents(
             pending_reset: false,
             stats: AgentStats::default(),
             traffic: super::TrafficPilot::default(),
+            course_helm: Helm::default(),
         });
     }
     Ok(agents)
@@ -518,6 +525,7 @@ impl TrainingScene {
         agent.collision_steps = 0;
         agent.episode_return = 0.0;
         agent.traffic = super::TrafficPilot::default();
+        agent.course_helm = Helm::default();
     }
 
     /// A waypoint for agent `i` at `here` whose way meets an area-mate's at the moment both
@@ -781,12 +789,44 @@ impl TrainingScene {
             // An agent waiting for its restart drifts with its thrusters idle.
             let a = if self.agents[i].pending_reset {
                 Action::default()
+            } else if self.model.spec.action.steering == Steering::Course {
+                let yaw = self.course_yaw(i, a.yaw());
+                Action::new(a.thrust(), yaw).unwrap_or_default()
             } else {
                 a
             };
             self.world.set_action(i, a);
         }
         Ok(())
+    }
+
+    /// The yaw command that agent `i`'s heading loop gives for course action `a`: the
+    /// course `a`·range off its waypoint's bearing ([`ActionSpec::commanded_course`]), held
+    /// for the decision period as the yaw it replaces.
+    ///
+    /// [`ActionSpec::commanded_course`]: crate::task::ActionSpec::commanded_course
+    fn course_yaw(&mut self, i: usize, a: f64) -> f64 {
+        let input = self.controller_input(i);
+        let agent = &mut self.agents[i];
+        let course = self
+            .model
+            .spec
+            .action
+            .commanded_course(bearing(input.position, agent.waypoint.to_array()), a);
+        agent.course_helm.yaw(&input, course)
+    }
+
+    /// Vessel `i`'s state as a helm reads it, over one decision.
+    pub(crate) fn controller_input(&self, i: usize) -> ControllerInput {
+        let s = self.world.body_state(i);
+        let velocity = s.linear_velocity.truncate();
+        ControllerInput {
+            position: self.world.centre_of_gravity(i).truncate().to_array(),
+            heading: self.world.heading(i),
+            speed: velocity.length(),
+            yaw_rate: s.angular_velocity.z,
+            dt: self.model.spec.dt * self.model.spec.decision_period as f64,
+        }
     }
 
     /// The decision's physics steps, each followed by every agent's reward terms (pure

@@ -8,7 +8,7 @@ use aeolus_sensors::{CameraSpec, PhenomenologicalDetector, RadarSpec, SonarSpec,
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
-use crate::task::{ObservationSpec, RewardParams};
+use crate::task::{ActionSpec, ObservationSpec, RewardParams};
 use crate::world::SeaSpec;
 
 /// When an agent whose episode ended starts its next one (Gymnasium's
@@ -112,6 +112,10 @@ pub struct TrainingSpec {
     pub weather: Weather,
     /// The observation.
     pub observation: ObservationSpec,
+    /// What the actions command (`[action]`): the paper's thrust and yaw by default, or
+    /// thrust and a course offset from the waypoint's bearing held by a heading loop
+    /// ([`crate::task::Steering::Course`]).
+    pub action: ActionSpec,
     /// The reward constants.
     pub rewards: RewardParams,
     /// Hull force model parameters.
@@ -157,6 +161,7 @@ impl Default for TrainingSpec {
             detector: PhenomenologicalDetector::default(),
             weather: Weather::default(),
             observation: ObservationSpec::default(),
+            action: ActionSpec::default(),
             rewards: RewardParams::default(),
             hull_forces: HullForceParams::default(),
             collision_tolerance: crate::world::collision_hull::DEFAULT_COLLISION_TOLERANCE,
@@ -265,6 +270,7 @@ impl TrainingSpec {
         self.weather.validate("weather")?;
         self.detector.validate("detector")?;
         self.observation.validate("observation")?;
+        self.action.validate("action")?;
         self.rewards.validate("rewards")?;
         Ok(())
     }

@@ -15,12 +15,13 @@
 
 use super::scene::TrainingScene;
 use crate::error::SimError;
-use crate::world::ControllerInput;
+use crate::task::Steering;
 use crate::world::colav_pilot::tracked_vessels;
 use crate::world::controller::{Helm, bearing};
 use aeolus_colav::Vessel;
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
 use aeolus_sensors::nearest_hit;
+use glam::DVec2;
 
 /// The least speed SB-MPC plans at when asked to plan at the vessel's own speed, m/s: a
 /// vessel at rest still has a course to steer for.
@@ -29,7 +30,8 @@ pub const MIN_PLANNING_SPEED: f64 = 1.0;
 /// SB-MPC's advice for one vessel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SbmpcAdvice {
-    /// Its action (thrust, yaw).
+    /// Its action in the scene's action space: (thrust, yaw), or with course steering
+    /// (thrust, course offset from the waypoint's bearing over the course range).
     pub action: [f64; 2],
     /// Whether it weighed any target ([`sbmpc::counted`]); false: the action is the
     /// waypoint helm's.
@@ -59,18 +61,38 @@ impl TrainingScene {
         speed: Option<f64>,
         stand_on_range: Option<f64>,
     ) -> Result<Vec<[f64; 2]>, SimError> {
-        let advice = self.sbmpc_advice(agents, speed, stand_on_range)?;
+        let advice = self.sbmpc_decide(agents, speed, stand_on_range, true)?;
         Ok(advice.into_iter().map(|a| a.action).collect())
     }
 
-    /// [`Self::sbmpc_actions`] with, for each agent, whether SB-MPC weighed any target
-    /// ([`sbmpc::counted`]); where it weighed none its action is the waypoint helm's,
-    /// keeping course (the trainer's `expert_scope = "course_keeping"`).
+    /// What SB-MPC would do for each of `agents` now, as [`Self::sbmpc_actions`] (the
+    /// same arguments and errors), with whether it weighed any target
+    /// ([`sbmpc::counted`]; where it weighed none its action is the waypoint helm's,
+    /// keeping course: the trainer's `expert_scope = "course_keeping"`): the trainer's
+    /// imitation target for a learner, which does not execute it.
+    ///
+    /// A function of the present state alone: SB-MPC's last behaviour is taken as the
+    /// nominal one and its helm's integrals as zero, where the traffic, which executes its
+    /// decisions, keeps both. A learner without memory can only be taught what follows
+    /// from what it observes, and a remembered last behaviour would be that of advice
+    /// the learner never took (DAgger's labels are the expert's at the learner's state).
     pub fn sbmpc_advice(
         &mut self,
         agents: &[usize],
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+    ) -> Result<Vec<SbmpcAdvice>, SimError> {
+        self.sbmpc_decide(agents, speed, stand_on_range, false)
+    }
+
+    /// SB-MPC's decisions for `agents`; `executed`: the traffic's, whose last behaviour
+    /// and helm are kept for its next decision.
+    fn sbmpc_decide(
+        &mut self,
+        agents: &[usize],
+        speed: Option<f64>,
+        stand_on_range: Option<f64>,
+        executed: bool,
     ) -> Result<Vec<SbmpcAdvice>, SimError> {
         if let Some(speed) = speed.filter(|s| !(s.is_finite() && *s > 0.0 && *s <= 50.0)) {
             return Err(SimError::invalid(
@@ -86,37 +108,43 @@ impl TrainingScene {
         params
             .validate()
             .map_err(|e| SimError::invalid("stand_on_range", e))?;
-        let dt = self.model.spec.dt * self.model.spec.decision_period as f64;
+        let steering = self.model.spec.action;
         let mut actions = Vec::with_capacity(agents.len());
         for &i in agents {
-            let s = self.world.body_state(i);
-            let position = self.world.centre_of_gravity(i).truncate();
-            let heading = self.world.heading(i);
-            let velocity = s.linear_velocity.truncate();
+            let input = self.controller_input(i);
             let own = Vessel {
-                position,
-                velocity,
-                heading,
+                position: DVec2::from_array(input.position),
+                velocity: self.world.body_state(i).linear_velocity.truncate(),
+                heading: input.heading,
             };
             let agent = &mut self.agents[i];
             let others = tracked_vessels(&own, &agent.radar.tracks);
-            let course = bearing(position.to_array(), agent.waypoint.to_array());
-            let pilot = &mut agent.traffic;
-            let speed = speed.unwrap_or(velocity.length().max(MIN_PLANNING_SPEED));
+            let course = bearing(input.position, agent.waypoint.to_array());
+            let mut pilot = if executed {
+                agent.traffic
+            } else {
+                TrafficPilot::default()
+            };
+            let speed = speed.unwrap_or(own.velocity.length().max(MIN_PLANNING_SPEED));
             let near = sbmpc::counted(&own, &others, &params);
             let b = sbmpc::choose_among(&own, &near, course, speed, pilot.last, &params);
             pilot.last = b;
             let v = b.velocity(course, speed);
-            let input = ControllerInput {
-                position: position.to_array(),
-                heading,
-                speed: velocity.length(),
-                yaw_rate: s.angular_velocity.z,
-                dt,
+            let helm = pilot.helm.steer(&input, v.y.atan2(v.x), v.length());
+            if executed {
+                agent.traffic = pilot;
+            }
+            // In the scene's own action space: with course steering, the course SB-MPC
+            // chose as an offset from the waypoint's bearing (its behaviour's course at
+            // the speed factor's velocity, which is the waypoint's at speed factor 0).
+            let second = match steering.steering {
+                Steering::Yaw => helm.yaw(),
+                Steering::Course => {
+                    steering.course_action(course, course - b.course_offset_deg.to_radians())
+                }
             };
-            let action = pilot.helm.steer(&input, v.y.atan2(v.x), v.length());
             actions.push(SbmpcAdvice {
-                action: [action.thrust(), action.yaw()],
+                action: [helm.thrust(), second],
                 acting: !near.is_empty(),
             });
         }

@@ -172,11 +172,7 @@ impl Helm {
     /// The action that steers toward `heading` (rad counterclockwise from east) at `speed`
     /// (m/s) from the vessel's state in `input`.
     pub fn steer(&mut self, input: &ControllerInput, heading: f64, speed: f64) -> Action {
-        let error = wrap_angle(heading - input.heading);
-        self.heading_integral = (self.heading_integral + error * input.dt).clamp(-1.0, 1.0);
-        // Gains for a yaw response of a few seconds; the rate term damps overshoot.
-        let yaw =
-            (1.5 * error + 0.1 * self.heading_integral - 0.8 * input.yaw_rate).clamp(-1.0, 1.0);
+        let yaw = self.yaw(input, heading);
         // PI on speed around a 0.3 bias: the integral takes out the steady error a
         // proportional loop leaves (10 m/s commanded settled at 10.08, 5 at 5.40), and is
         // held within ±10 m·s (±1 of thrust) so that a saturated turn cannot wind it up.
@@ -186,6 +182,16 @@ impl Helm {
         // A state that is not finite (a vessel thrown out of the world) gives no command
         // rather than a NaN one; the world's inputs are checked so that it should not arise.
         Action::new(thrust, yaw).unwrap_or_default()
+    }
+
+    /// The heading loop alone: the yaw command in [−1, 1] that turns toward `heading` (rad
+    /// counterclockwise from east) from the state in `input` (a course action's helm,
+    /// [`crate::task::Steering::Course`]).
+    pub fn yaw(&mut self, input: &ControllerInput, heading: f64) -> f64 {
+        let error = wrap_angle(heading - input.heading);
+        self.heading_integral = (self.heading_integral + error * input.dt).clamp(-1.0, 1.0);
+        // Gains for a yaw response of a few seconds; the rate term damps overshoot.
+        (1.5 * error + 0.1 * self.heading_integral - 0.8 * input.yaw_rate).clamp(-1.0, 1.0)
     }
 }
 

@@ -7,9 +7,9 @@ use aeolus_hull::Action;
 use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
-use super::controller::{Controller, ControllerInput, Perception};
+use super::controller::{Controller, ControllerInput, Helm, Perception, bearing};
 use crate::policy::{Policy, PolicyError};
-use crate::task::{ObservationInput, observe};
+use crate::task::{ObservationInput, Steering, observe};
 
 /// A policy pilot: the sensors and waypoint progress of one vessel, and the action the
 /// policy chose at the last decision.
@@ -27,6 +27,8 @@ pub struct PolicyPilot {
     obs: Vec<f32>,
     steps: u64,
     action: Action,
+    /// The heading loop of a course-steering policy ([`Steering::Course`]).
+    helm: Helm,
 }
 
 impl PolicyPilot {
@@ -73,6 +75,7 @@ impl PolicyPilot {
             obs: vec![0.0; len],
             steps: 0,
             action: Action::default(),
+            helm: Helm::default(),
         }
     }
 }
@@ -117,6 +120,7 @@ impl Controller for PolicyPilot {
             }
             self.next += 1;
             self.leg_start = f64::NAN;
+            self.helm = Helm::default();
         }
         let Some(&wp) = self.waypoints.get(self.next) else {
             self.action = Action::default(); // done: engine stopped, helm amidships
@@ -157,7 +161,24 @@ impl Controller for PolicyPilot {
             &sensors.observation,
             &mut self.obs,
         );
-        let [thrust, yaw] = self.policy.act(&self.obs);
+        let [thrust, second] = self.policy.act(&self.obs);
+        let action = &sensors.action;
+        let yaw = match action.steering {
+            Steering::Yaw => second,
+            // As the training scene does: the heading loop run once a decision, its yaw
+            // held until the next.
+            Steering::Course => {
+                let input = ControllerInput {
+                    position: p.position.to_array(),
+                    heading: p.forward.y.atan2(p.forward.x),
+                    speed: me.velocity.truncate().length(),
+                    yaw_rate: p.yaw_rate,
+                    dt: p.dt * sensors.decision_period as f64,
+                };
+                let course = action.commanded_course(bearing(input.position, wp), second);
+                self.helm.yaw(&input, course)
+            }
+        };
         self.action = Action::new(thrust, yaw).unwrap_or_default();
     }
 }

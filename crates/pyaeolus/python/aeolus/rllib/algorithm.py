@@ -122,6 +122,12 @@ def rllib_config(
         error = ConfigError(f"expert_coef = {ppo.expert_coef}: only `python -m aeolus.train` has the expert; allowed 0")
         error.key = "expert_coef"
         raise error
+    if ppo.policy_coef != 1.0:
+        from .._aeolus import ConfigError
+
+        error = ConfigError(f"policy_coef = {ppo.policy_coef}: RLlib's PPO loss is its own; allowed 1")
+        error.key = "policy_coef"
+        raise error
     config = (
         _Config()
         .environment(SCENE_ENV, env_config=env_config)

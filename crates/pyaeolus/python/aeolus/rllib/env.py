@@ -21,7 +21,7 @@ from ..config import configured_seed, load_config
 from ..encounter import EncounterEnv
 from ..parallel import AeolusParallelEnv, _restore_parallel_env
 from ..train.ppo_config import PPOConfig
-from ..train.trainer import traffic_actions, traffic_mask
+from ..train.trainer import steers_by_course, traffic_actions, traffic_mask
 
 __all__ = ["SCENE_ENV", "ENCOUNTER_ENV", "AeolusMultiAgentEnv", "EncounterMultiAgentEnv", "scene_env_config"]
 
@@ -85,7 +85,9 @@ class AeolusMultiAgentEnv(MultiAgentEnv):
             text, base = load_config(json.loads(text), **dict(cfg["overrides"]))
         self.inner: AeolusParallelEnv = _restore_parallel_env(text, base or ".", SeedStream(configured_seed(text)))
         scene = self.inner.scene
-        per_area = json.loads(scene.config_json())["agents_per_area"]
+        scene_config = json.loads(scene.config_json())
+        per_area = scene_config["agents_per_area"]
+        self._course = steers_by_course(scene_config)
         k = int(cfg.get("traffic", 0))
         self.traffic = traffic_mask(per_area, scene.num_agents, k) if k else np.zeros(scene.num_agents, dtype=bool)
         self._helm = PPOConfig(traffic_thrust=float(cfg.get("traffic_thrust", 0.1)))
@@ -117,7 +119,7 @@ class AeolusMultiAgentEnv(MultiAgentEnv):
         actions = {a: np.clip(np.asarray(v, dtype=np.float64), -1.0, 1.0) for a, v in action_dict.items()}
         if self._traffic_obs:
             names = list(self._traffic_obs)
-            helm = traffic_actions(np.stack([self._traffic_obs[a] for a in names]), self._helm)
+            helm = traffic_actions(np.stack([self._traffic_obs[a] for a in names]), self._helm, self._course)
             actions.update(zip(names, helm))
         obs, rewards, terms, truncs, infos = self.inner.step(actions)
         for a in self._traffic_names:

@@ -60,6 +60,7 @@ def ppo_losses(
     value_coef: float = 0.5,
     mean: torch.Tensor | None = None,
     bound_coef: float | Sequence[float] = 0.0,
+    policy_coef: float = 1.0,
 ) -> dict[str, torch.Tensor]:
     """The clipped surrogate objective, the (optionally clipped) value loss and the entropy
     bonus, and diagnostics.
@@ -68,7 +69,7 @@ def ppo_losses(
     value loss = ½·E[max((V − R)², (V_old + clip(V − V_old, ±ε_v) − R)²)] (or without the
     clip); bound loss = E[Σ_k c_k·max(|μ_k| − 1, 0)²] over the action means `mean` (N, K),
     c_k = `bound_coef` (one number for every action, or one per action), 0 without means;
-    total = policy + value_coef·value − entropy_coef·entropy + bound.
+    total = policy_coef·policy + value_coef·value − entropy_coef·entropy + bound.
     """
     ratio = torch.exp(new_log_prob - old_log_prob)
     unclipped = ratio * advantages
@@ -85,7 +86,7 @@ def ppo_losses(
     else:
         weight = torch.as_tensor(bound_coef, dtype=mean.dtype)
         bound = (weight * torch.relu(mean.abs() - 1.0) ** 2).sum(-1).mean()
-    total = policy + value_coef * value - entropy_coef * ent + bound
+    total = policy_coef * policy + value_coef * value - entropy_coef * ent + bound
     with torch.no_grad():
         log_ratio = new_log_prob - old_log_prob
         approx_kl = ((ratio - 1.0) - log_ratio).mean()

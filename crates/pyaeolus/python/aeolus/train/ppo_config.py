@@ -53,11 +53,18 @@ class PPOConfig:
     (`aeolus_sim::training::traffic`)."""
     traffic_speed: float = 5.0
     """Cruise speed of the `sbmpc` traffic, m/s (the benchmark's target speed)."""
+    policy_coef: float = 1.0
+    """Weight of PPO's clipped surrogate in the loss (1: PPO as published). 0 with
+    `expert_coef`: the policy learns by imitation alone on the states it visits itself
+    (DAgger's data, Ross et al. 2011), the critic by its value loss as always, so that a
+    later stage at 1 fine-tunes a policy that already does what the expert does, with a
+    critic that knows its returns. Allowed [0, 1]."""
     expert_coef: float | list[float] = 0.0
     """Weight of an imitation loss toward the SB-MPC baseline's action, steered on the
     learner's own radar as the benchmark's `sbmpc` (`Scene.sbmpc_actions`), computed for
     every learner at every decision: E_mask[Σ_k c_k·(μ_k − a_k^SB-MPC)²] added to the
-    loss, c = expert_coef for every action or [c_thrust, c_yaw] one per action, the mask
+    loss, c = expert_coef for every action or [c_thrust, c_yaw] one per action (the second
+    SB-MPC's course offset where the scene steers by course, `[action] steering`), the mask
     leaving out decisions with land nearer than `expert_land_range` (the baseline sees
     no land). 0: off. Why: PPO's fine-tuning left the shipped policy's turn at the start
     of every leg where it was over five stages of reward changes (issue 17); a direct

@@ -168,14 +168,25 @@ def expert_weights(config: PPOConfig) -> list[float]:
         _config_error("expert_stand_on_range", f"expert_stand_on_range {r!r}: allowed a distance ≥ 0 m, or None")
     if not (math.isfinite(config.expert_land_range) and config.expert_land_range >= 0.0):
         _config_error("expert_land_range", f"expert_land_range {config.expert_land_range}: allowed a distance ≥ 0 m")
+    if not (isinstance(config.policy_coef, (int, float)) and 0.0 <= config.policy_coef <= 1.0):
+        _config_error("policy_coef", f"policy_coef {config.policy_coef!r}: allowed [0, 1]")
+    if config.policy_coef == 0.0 and not any(weights):
+        _config_error("policy_coef", "policy_coef 0 without expert_coef: nothing would train the policy")
     return weights
 
 
-def traffic_actions(obs: np.ndarray, config: PPOConfig) -> np.ndarray:
+def traffic_actions(obs: np.ndarray, config: PPOConfig, course: bool = False) -> np.ndarray:
     """The traffic's helm: steer for the waypoint (yaw ∝ the heading error β, the
-    observation's index 1) at `traffic_thrust`, avoiding nobody."""
-    yaw = np.clip(4.0 * obs[:, 1], -1.0, 1.0)
+    observation's index 1) at `traffic_thrust`, avoiding nobody. With `course` (the scene's
+    `[action] steering = "course"`), the course offset zero: the waypoint's bearing, which
+    the scene's heading loop holds."""
+    yaw = np.zeros(len(obs)) if course else np.clip(4.0 * obs[:, 1], -1.0, 1.0)
     return np.stack([np.full(len(obs), config.traffic_thrust), yaw], axis=1)
+
+
+def steers_by_course(scene_config: dict[str, Any]) -> bool:
+    """Whether a scene's second action is a course offset (`[action] steering`)."""
+    return scene_config.get("action", {}).get("steering", "yaw") == "course"
 
 
 TRAFFIC_HELMS = ("waypoint", "sbmpc")
@@ -190,14 +201,15 @@ def check_traffic_helm(config: PPOConfig) -> None:
         _config_error("traffic_speed", f"traffic_speed {config.traffic_speed}: allowed (0, 50] m/s")
 
 
-def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig) -> np.ndarray:
-    """The actions of the traffic agents (the mask `traffic`) by `config.traffic_helm`."""
+def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig, course: bool) -> np.ndarray:
+    """The actions of the traffic agents (the mask `traffic`) by `config.traffic_helm`, in
+    the scene's action space (`course`: its second action a course offset)."""
     if config.traffic_helm == "sbmpc":
         return env.sbmpc_actions(np.flatnonzero(traffic), config.traffic_speed)
-    return traffic_actions(obs[traffic], config)
+    return traffic_actions(obs[traffic], config, course)
 
 
-def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None):
+def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None, course=False):
     """Runs the current policy for `steps` decisions from `obs` (moving `bar`), the agents
     of the mask `traffic` on `traffic_actions` and left out of the buffer; returns the
     buffer and the observations after it."""
@@ -227,7 +239,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
                 counts &= ~acting
             buf.expert_mask[t] = counts
         if traffic is not None:
-            actions[traffic] = _traffic_step(env, obs, traffic, config)
+            actions[traffic] = _traffic_step(env, obs, traffic, config, course)
         next_obs, reward, term, trunc, info = env.step(actions)
         reward, term, trunc = reward[learn], term[learn], trunc[learn]
         buf.obs[t], buf.act[t], buf.logp[t], buf.val[t] = x, act, logp.numpy(), value.numpy()
@@ -306,6 +318,7 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
                 config.value_coef,
                 dist.mean,
                 bound,
+                config.policy_coef,
             )
             if any(expert):
                 losses["imitation_loss"] = imitation_loss(dist.mean, b_expert[idx], b_expert_mask[idx], expert)
@@ -488,6 +501,7 @@ def train(
     collect_threads = config.collect_threads or update_threads
     scene_config = json.loads(env.scene.config_json())
     traffic = traffic_mask(scene_config["agents_per_area"], env.num_envs, config.traffic) if config.traffic else None
+    course = steers_by_course(scene_config)
     n = env.num_envs - (0 if traffic is None else int(traffic.sum()))
     shape = env.single_observation_space.shape
     assert shape is not None
@@ -519,7 +533,7 @@ def train(
                 # The last buffer is cut to what is left (in whole steps of every agent).
                 steps = min(rollout, -(-(config.total_steps - steps_done) // n))
                 torch.set_num_threads(collect_threads)
-                buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic, stop)
+                buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic, stop, course)
                 torch.set_num_threads(update_threads)
                 learners = obs if traffic is None else obs[~traffic]
                 val, adv, ret = _advantages(buf, model, rms, config, learners)
