@@ -51,3 +51,49 @@ fn a_head_on_encounter_sailed_straight_ends_in_contact() {
     let err = env.step([f64::NAN, 0.0]).unwrap_err().to_string();
     assert!(err.contains("thrust"), "{err}");
 }
+
+#[test]
+fn with_course_steering_the_offset_zero_sails_into_the_head_on_target_and_a_turn_holds() {
+    use aeolus_sim::task::{ActionSpec, Steering};
+    // Course steering: the second action is the course offset from the waypoint's bearing
+    // (negative to starboard), held by the heading loop. Offset 0 is the straight run at
+    // the head-on target of imazu-01 (contact, as the yaw helm's straight run above);
+    // −0.5 holds a course 45° to starboard of the waypoint's bearing and keeps clear.
+    let config = TrainingSpec {
+        action: ActionSpec {
+            steering: Steering::Course,
+            ..ActionSpec::default()
+        },
+        ..TrainingSpec::default()
+    };
+    let sail = |a: f64| {
+        let suite = SuiteSpec::load("imazu").unwrap();
+        let mut env = EncounterEnv::new(suite, config.clone(), Path::new(".")).unwrap();
+        env.reset(0, 0).unwrap();
+        let beta = env.layout.slice("o_wp.beta").unwrap().start;
+        let mut obs = vec![0.0f32; env.layout.len];
+        let (mut contact, mut offsets) = (false, Vec::new());
+        for _ in 0..400 {
+            let step = env.step([0.35, a]).unwrap();
+            contact |= step.collision;
+            env.observe(&mut obs);
+            // β, the waypoint's bearing off the heading over π: the heading is −β·π off
+            // the bearing.
+            offsets.push(-f64::from(obs[beta]) * 180.0);
+            if step.outcome != Outcome::Running {
+                break;
+            }
+        }
+        (contact, offsets)
+    };
+    let (contact, _) = sail(0.0);
+    assert!(contact, "the offset 0 runs straight at the head-on target");
+    let (contact, offsets) = sail(-0.5);
+    assert!(!contact);
+    let settled = &offsets[300..];
+    assert!(
+        settled.iter().all(|o| (o + 45.0).abs() < 3.0),
+        "{:?}",
+        &settled[..5]
+    );
+}

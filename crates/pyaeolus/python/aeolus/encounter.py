@@ -28,7 +28,10 @@ class EncounterEnv(gym.Env):
 
     Args:
         suite: the suite.
-        config: a dict of `TrainingSpec` keys for the sensors, observation and rewards.
+        config: a dict of `TrainingSpec` keys for the sensors, observation, rewards and
+            actions (a policy's `LoadedPolicy.scene`, so that a course-steering policy's
+            actions, `[action] steering = "course"`, are held by the heading loop it was
+            trained with).
         render_mode: None (an encounter has no picture while it runs; `aeolus eval`
             draws each case's tracks when it ends).
     """

@@ -14,12 +14,14 @@ use super::report::{CaseReport, score_case};
 use super::run::{AFTER_COLLISION, CaseRun, WAYPOINT_RADIUS, all_clear, sample};
 use super::suite::SuiteSpec;
 use crate::error::SimError;
+use crate::task::Steering;
 use crate::task::{
     EpisodeStatus, ObservationInput, ObservationLayout, Outcome, RewardInput, RewardTerms, observe,
     outcome, step_reward, terminal_reward,
 };
 use crate::training::TrainingSpec;
-use crate::world::{ControllerSpec, Pilots, World, WorldModel};
+use crate::world::controller::{Helm, bearing};
+use crate::world::{ControllerInput, ControllerSpec, Pilots, World, WorldModel};
 
 /// What one decision returns.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -62,6 +64,8 @@ pub struct EncounterEnv {
     touched: Vec<bool>,
     reached: bool,
     first_contact: Option<f64>,
+    /// The heading loop of a course action (`[action] steering = "course"`).
+    helm: Helm,
 }
 
 /// Physics steps between samples of the tracks (0.2 s at Δt = 0.02 s).
@@ -96,6 +100,7 @@ impl EncounterEnv {
             touched: Vec::new(),
             reached: false,
             first_contact: None,
+            helm: Helm::default(),
         };
         env.begin();
         Ok(env)
@@ -139,6 +144,7 @@ impl EncounterEnv {
         self.radar = RadarState::default();
         self.encounters.clear();
         self.since_ping = 0.0;
+        self.helm = Helm::default();
         let here = self.world.centre_of_gravity(0).truncate();
         self.initial_distance = here.distance(self.waypoint).max(WAYPOINT_RADIUS);
         self.sense(true, 0.0);
@@ -197,12 +203,26 @@ impl EncounterEnv {
         );
     }
 
-    /// One decision: `action` = [thrust, yaw] ∈ [−1, 1]² for `decision_period` physics
-    /// steps, the targets' pilots acting at each; a bad action is an error and nothing is
-    /// stepped.
+    /// One decision: `action` = [thrust, yaw] ∈ [−1, 1]² (with `[action] steering =
+    /// "course"`, [thrust, course offset], the yaw then the heading loop's, as in the
+    /// training scene) for `decision_period` physics steps, the targets' pilots acting at
+    /// each; a bad action is an error and nothing is stepped.
     pub fn step(&mut self, action: [f64; 2]) -> Result<EncounterStep, SimError> {
-        let a = Action::new(action[0], action[1])
+        let mut a = Action::new(action[0], action[1])
             .map_err(|source| SimError::Action { agent: 0, source })?;
+        if self.config.action.steering == Steering::Course {
+            let s = self.world.body_state(0);
+            let input = ControllerInput {
+                position: self.world.centre_of_gravity(0).truncate().to_array(),
+                heading: self.world.heading(0),
+                speed: s.linear_velocity.truncate().length(),
+                yaw_rate: s.angular_velocity.z,
+                dt: self.config.dt * self.config.decision_period as f64,
+            };
+            let bearing = bearing(input.position, self.waypoint.to_array());
+            let course = self.config.action.commanded_course(bearing, a.yaw());
+            a = Action::new(a.thrust(), self.helm.yaw(&input, course)).unwrap_or_default();
+        }
         let mut out = EncounterStep::default();
         for _ in 0..self.config.decision_period {
             self.pilots.act(&mut self.world);
