@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 from ._aeolus import ConfigError
 
-__all__ = ["load_config", "configured_seed"]
+__all__ = ["load_config", "configured_seed", "steering"]
 
 
 def _check_finite(table: Mapping[str, Any], prefix: str = "") -> None:
@@ -64,3 +64,9 @@ def configured_seed(text: str) -> int | None:
     """The `seed` the configuration (JSON text from `load_config`) gives, if it gives one."""
     seed = json.loads(text).get("seed")
     return None if seed is None else int(seed)
+
+
+def steering(scene: Mapping[str, Any] | None) -> str:
+    """What a training scene's second action commands (its `[action] steering`): `"yaw"`
+    (the paper's, and every scene or policy file that does not say) or `"course"`."""
+    return str((scene or {}).get("action", {}).get("steering", "yaw"))

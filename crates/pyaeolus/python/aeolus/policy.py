@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._aeolus import Policy, builtin_policies, builtin_policy
+from .config import steering
 
 __all__ = ["LoadedPolicy", "builtin_policies", "load_policy", "policy_file"]
 
@@ -46,8 +47,7 @@ class LoadedPolicy:
     def steering(self) -> str:
         """What its second action commands: `"yaw"` (the paper's, and every file that does
         not say) or `"course"` (an offset from the waypoint's bearing)."""
-        scene = self.scene or {}
-        return str(scene.get("action", {}).get("steering", "yaw"))
+        return steering(self.scene)
 
     def __call__(self, observations: npt.ArrayLike) -> np.ndarray:
         """The action (2,) for one observation, or the actions (n, 2) for n."""

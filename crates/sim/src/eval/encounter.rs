@@ -20,8 +20,8 @@ use crate::task::{
     outcome, step_reward, terminal_reward,
 };
 use crate::training::TrainingSpec;
-use crate::world::controller::{Helm, bearing};
-use crate::world::{ControllerInput, ControllerSpec, Pilots, World, WorldModel};
+use crate::world::controller::Helm;
+use crate::world::{ControllerSpec, Pilots, World, WorldModel};
 
 /// What one decision returns.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -211,17 +211,13 @@ impl EncounterEnv {
         let mut a = Action::new(action[0], action[1])
             .map_err(|source| SimError::Action { agent: 0, source })?;
         if self.config.action.steering == Steering::Course {
-            let s = self.world.body_state(0);
-            let input = ControllerInput {
-                position: self.world.centre_of_gravity(0).truncate().to_array(),
-                heading: self.world.heading(0),
-                speed: s.linear_velocity.truncate().length(),
-                yaw_rate: s.angular_velocity.z,
-                dt: self.config.dt * self.config.decision_period as f64,
-            };
-            let bearing = bearing(input.position, self.waypoint.to_array());
-            let course = self.config.action.commanded_course(bearing, a.yaw());
-            a = Action::new(a.thrust(), self.helm.yaw(&input, course)).unwrap_or_default();
+            let dt = self.config.dt * self.config.decision_period as f64;
+            let input = self.world.controller_input(0, dt);
+            let waypoint = self.waypoint.to_array();
+            let yaw = self
+                .helm
+                .course_yaw(&self.config.action, &input, waypoint, a.yaw());
+            a = Action::new(a.thrust(), yaw).unwrap_or_default();
         }
         let mut out = EncounterStep::default();
         for _ in 0..self.config.decision_period {

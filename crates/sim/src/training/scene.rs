@@ -23,7 +23,7 @@ use crate::task::{
     RewardInput, RewardTerms, observe, outcome, step_reward, terminal_reward, update_situations,
 };
 use crate::terrain::IslandSpec;
-use crate::world::controller::{Helm, bearing};
+use crate::world::controller::Helm;
 use crate::world::{
     ControllerInput, ControllerSpec, RegionSpec, ScenarioSpec, StartPose, VesselEntry, WallSpec,
     World, WorldModel,
@@ -808,25 +808,17 @@ impl TrainingScene {
     fn course_yaw(&mut self, i: usize, a: f64) -> f64 {
         let input = self.controller_input(i);
         let agent = &mut self.agents[i];
-        let course = self
-            .model
-            .spec
-            .action
-            .commanded_course(bearing(input.position, agent.waypoint.to_array()), a);
-        agent.course_helm.yaw(&input, course)
+        let waypoint = agent.waypoint.to_array();
+        agent
+            .course_helm
+            .course_yaw(&self.model.spec.action, &input, waypoint, a)
     }
 
     /// Vessel `i`'s state as a helm reads it, over one decision.
     pub(crate) fn controller_input(&self, i: usize) -> ControllerInput {
-        let s = self.world.body_state(i);
-        let velocity = s.linear_velocity.truncate();
-        ControllerInput {
-            position: self.world.centre_of_gravity(i).truncate().to_array(),
-            heading: self.world.heading(i),
-            speed: velocity.length(),
-            yaw_rate: s.angular_velocity.z,
-            dt: self.model.spec.dt * self.model.spec.decision_period as f64,
-        }
+        let spec = &self.model.spec;
+        self.world
+            .controller_input(i, spec.dt * spec.decision_period as f64)
     }
 
     /// The decision's physics steps, each followed by every agent's reward terms (pure

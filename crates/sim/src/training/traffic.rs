@@ -134,9 +134,9 @@ impl TrainingScene {
             if executed {
                 agent.traffic = pilot;
             }
-            // In the scene's own action space: with course steering, the course SB-MPC
-            // chose as an offset from the waypoint's bearing (its behaviour's course at
-            // the speed factor's velocity, which is the waypoint's at speed factor 0).
+            // In the scene's own action space: with course steering, the course of the
+            // behaviour SB-MPC chose (course − offset, also when its speed factor is 0) as
+            // an offset from the waypoint's bearing.
             let second = match steering.steering {
                 Steering::Yaw => helm.yaw(),
                 Steering::Course => {

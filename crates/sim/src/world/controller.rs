@@ -8,6 +8,8 @@ use aeolus_sensors::SensorScene;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::task::ActionSpec;
+
 /// What a controller sees of its vessel, world frame, SI.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ControllerInput {
@@ -192,6 +194,21 @@ impl Helm {
         self.heading_integral = (self.heading_integral + error * input.dt).clamp(-1.0, 1.0);
         // Gains for a yaw response of a few seconds; the rate term damps overshoot.
         (1.5 * error + 0.1 * self.heading_integral - 0.8 * input.yaw_rate).clamp(-1.0, 1.0)
+    }
+
+    /// The yaw command for course action `a` of `action` with the waypoint at `waypoint`
+    /// (east, north, m): the heading loop toward the course `a`·range off the waypoint's
+    /// bearing ([`ActionSpec::commanded_course`]). The training scene, the policy
+    /// controller and the encounter env each run it once a decision and hold its yaw.
+    pub fn course_yaw(
+        &mut self,
+        action: &ActionSpec,
+        input: &ControllerInput,
+        waypoint: [f64; 2],
+        a: f64,
+    ) -> f64 {
+        let course = action.commanded_course(bearing(input.position, waypoint), a);
+        self.yaw(input, course)
     }
 }
 

@@ -7,7 +7,7 @@ use aeolus_hull::Action;
 use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
-use super::controller::{Controller, ControllerInput, Helm, Perception, bearing};
+use super::controller::{Controller, ControllerInput, Helm, Perception};
 use crate::policy::{Policy, PolicyError};
 use crate::task::{ObservationInput, Steering, observe};
 
@@ -175,8 +175,7 @@ impl Controller for PolicyPilot {
                     yaw_rate: p.yaw_rate,
                     dt: p.dt * sensors.decision_period as f64,
                 };
-                let course = action.commanded_course(bearing(input.position, wp), second);
-                self.helm.yaw(&input, course)
+                self.helm.course_yaw(action, &input, wp, second)
             }
         };
         self.action = Action::new(thrust, yaw).unwrap_or_default();

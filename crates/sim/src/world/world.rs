@@ -243,6 +243,19 @@ impl World {
         f.y.atan2(f.x)
     }
 
+    /// Vessel `i`'s state as a helm reads it (its centre of gravity, heading, speed over
+    /// ground and yaw rate), for a command held `dt` s.
+    pub fn controller_input(&self, i: usize, dt: f64) -> super::ControllerInput {
+        let s = self.body_state(i);
+        super::ControllerInput {
+            position: self.centre_of_gravity(i).truncate().to_array(),
+            heading: self.heading(i),
+            speed: s.linear_velocity.truncate().length(),
+            yaw_rate: s.angular_velocity.z,
+            dt,
+        }
+    }
+
     /// A view of the world for the sensors: the islands (and the walls, with `walls`) as
     /// static obstacles, and every vessel (in the world's order), borrowed from the rapier
     /// sets.

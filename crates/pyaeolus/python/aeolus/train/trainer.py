@@ -15,6 +15,7 @@ from typing import Any, NoReturn
 import numpy as np
 import torch
 
+from ..config import steering
 from ..vector import VecEnv
 from .export import export_policy, load_policy
 from .interrupt import DeferredInterrupt
@@ -186,7 +187,7 @@ def traffic_actions(obs: np.ndarray, config: PPOConfig, course: bool = False) ->
 
 def steers_by_course(scene_config: dict[str, Any]) -> bool:
     """Whether a scene's second action is a course offset (`[action] steering`)."""
-    return scene_config.get("action", {}).get("steering", "yaw") == "course"
+    return steering(scene_config) == "course"
 
 
 TRAFFIC_HELMS = ("waypoint", "sbmpc")
