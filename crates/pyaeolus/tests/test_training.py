@@ -125,8 +125,11 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/lone.toml",
         "own_motion/keep.toml",
         "own_motion/expert.toml",
+        "own_motion/cruise.toml",
         "course/imitate.toml",
         "course/colav.toml",
+        "course/ppo.toml",
+        "course/slow.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -500,6 +503,20 @@ def test_with_course_steering_the_advice_is_sbmpcs_course_offset():
     with pytest.raises(aeolus.ConfigError) as e:
         aeolus.VecEnv({**scene, "action": {"steering": "rudder"}})
     assert "rudder" in str(e.value)
+
+
+def test_a_cruise_speed_reaches_the_scene_and_a_bad_one_is_named():
+    # `[action] cruise_speed` goes through to the scene (whose configuration an exported
+    # policy records, so that the policy controller holds the policy to it); the Rust
+    # tests prove the cap itself (training_scene, policy_controller).
+    scene = {"grid": 1, "agents_per_area": 1, "islands": False, "sea": {"calm": {}}}
+    env = aeolus.VecEnv({**scene, "action": {"steering": "course", "cruise_speed": 5.0}})
+    assert json.loads(env.scene.config_json())["action"]["cruise_speed"] == 5.0
+    assert json.loads(aeolus.VecEnv(scene).scene.config_json())["action"]["cruise_speed"] is None
+    for bad in (0.0, 60.0, float("nan")):
+        with pytest.raises(aeolus.ConfigError) as e:
+            aeolus.VecEnv({**scene, "action": {"cruise_speed": bad}})
+        assert "action.cruise_speed" in str(e.value)
 
 
 def test_the_expert_pulls_the_policys_mean_toward_sbmpc_and_bad_settings_are_named(tmp_path):

@@ -97,3 +97,33 @@ fn with_course_steering_the_offset_zero_sails_into_the_head_on_target_and_a_turn
         &settled[..5]
     );
 }
+
+#[test]
+fn a_cruise_speed_holds_full_thrust_to_it_in_an_encounter() {
+    use aeolus_sim::task::{ActionSpec, Steering};
+    // Full thrust, 45° off the head-on target's line so as to keep clear, for 30 s: with
+    // `[action] cruise_speed = 5` the own ship's speed (its track's last sample) settles
+    // just above 5 m/s, as in the training scene; free, it runs far past it.
+    let speed_after = |cruise_speed| {
+        let config = TrainingSpec {
+            action: ActionSpec {
+                steering: Steering::Course,
+                cruise_speed,
+                ..ActionSpec::default()
+            },
+            ..TrainingSpec::default()
+        };
+        let suite = SuiteSpec::load("imazu").unwrap();
+        let mut env = EncounterEnv::new(suite, config, Path::new(".")).unwrap();
+        env.reset(0, 0).unwrap();
+        for _ in 0..300 {
+            env.step([1.0, -0.5]).unwrap();
+        }
+        let report = env.report(0);
+        report.tracks[0].samples.last().unwrap().speed()
+    };
+    let capped = speed_after(Some(5.0));
+    assert!((4.9..5.8).contains(&capped), "{capped} m/s");
+    let free = speed_after(None);
+    assert!(free > 10.0, "{free} m/s");
+}

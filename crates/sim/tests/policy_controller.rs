@@ -289,6 +289,24 @@ fn a_cruise_speed_caps_the_policys_thrust() {
     let capped = final_speed(Some(5.0));
     assert!((5.0..5.8).contains(&capped), "{capped} m/s");
     assert!(final_speed(None) > 15.0);
+    // Trained at a cruise speed (`[action] cruise_speed` in its file's scene): held to it
+    // where the scenario names none, and the scenario's speed where it does.
+    let mut trained = TrainingSpec::default();
+    trained.action.cruise_speed = Some(5.0);
+    std::fs::write(
+        dir.join("full.safetensors"),
+        steering_policy_with(
+            LAYOUT_VERSION,
+            1.0,
+            50,
+            Some(serde_json::to_string(&trained).unwrap()),
+        ),
+    )
+    .unwrap();
+    let own = final_speed(None);
+    assert!((5.0..5.8).contains(&own), "{own} m/s");
+    let named = final_speed(Some(8.0));
+    assert!((8.0..8.8).contains(&named), "{named} m/s");
     // Out of range: named.
     let spec = policy_trial("full.safetensors", Some(-1.0), 1.0, vec![[100.0, 0.0]]);
     let err = aeolus_sim::world::World::from_spec(&spec, &dir)

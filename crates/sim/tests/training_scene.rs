@@ -418,6 +418,7 @@ fn a_course_action_holds_its_offset_from_the_waypoints_bearing() {
             action: ActionSpec {
                 steering,
                 course_range_deg: 60.0,
+                ..ActionSpec::default()
             },
             ..calm_single()
         };
@@ -452,6 +453,66 @@ fn a_course_action_holds_its_offset_from_the_waypoints_bearing() {
     let spread = turning.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
         - turning.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(spread > 300.0, "{spread}");
+}
+
+#[test]
+fn a_cruise_speed_holds_full_thrust_to_it() {
+    use aeolus_sim::task::{ActionSpec, Steering};
+    // Full thrust on the waypoint's course for 40 s: capped at 5 m/s, the speed over the
+    // last 10 s settles just above it (the cap's proportional loop, as the benchmark's
+    // policy controller); free, the motorboat runs past 10 m/s (its top speed is 20).
+    let speeds = |cruise_speed| {
+        let spec = TrainingSpec {
+            area_size: 5000.0,
+            max_steps: Some(100_000),
+            action: ActionSpec {
+                steering: Steering::Course,
+                cruise_speed,
+                ..ActionSpec::default()
+            },
+            ..calm_single()
+        };
+        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+        let here = scene.world.centre_of_gravity(0).truncate();
+        scene.agents[0].waypoint = here + DVec2::new(0.0, 2400.0);
+        let mut batch = scene.new_batch();
+        (0..400)
+            .map(|_| {
+                scene.step(&[[1.0, 0.0]], &mut batch).unwrap();
+                scene
+                    .world
+                    .body_state(0)
+                    .linear_velocity
+                    .truncate()
+                    .length()
+            })
+            .collect::<Vec<_>>()
+    };
+    let capped = speeds(Some(5.0));
+    let last = &capped[300..];
+    assert!(
+        last.iter().all(|&v| (4.9..5.8).contains(&v)),
+        "capped: {:?}",
+        &last[..5]
+    );
+    let free = speeds(None);
+    assert!(free[399] > 10.0, "free: {}", free[399]);
+}
+
+#[test]
+fn a_cruise_speed_out_of_bounds_is_named() {
+    use aeolus_sim::task::ActionSpec;
+    let spec = TrainingSpec {
+        action: ActionSpec {
+            cruise_speed: Some(0.0),
+            ..ActionSpec::default()
+        },
+        ..calm_single()
+    };
+    let e = TrainingScene::new(&spec, Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("action.cruise_speed"), "{e}");
 }
 
 #[test]

@@ -37,6 +37,17 @@ pub struct ActionSpec {
     /// With [`Steering::Course`], the course offset of a whole action, degrees. Default 90
     /// (SB-MPC's widest offset); allowed [1, 180].
     pub course_range_deg: f64,
+    /// A cruise speed, m/s: the first action's thrust is capped, every physics step, at
+    /// what holds the vessel at this speed ([`speed_cap`]); it may still slow down or go
+    /// astern. Default: none, the paper's free thrust; allowed (0, 50].
+    ///
+    /// Why: the COLREG benchmark holds a policy to its cases' 5 m/s (the policy
+    /// controller's `speed`), while a learner of the paper's scene runs at whatever speed
+    /// pays, up to its top speed of 20 m/s, and so meets its traffic at closing speeds and
+    /// turning circles the benchmark never shows. Capped in training as in the benchmark,
+    /// the encounters learned are the ones measured. A policy file records the setting
+    /// and the policy controller applies it where the scenario names no speed.
+    pub cruise_speed: Option<f64>,
 }
 
 impl Default for ActionSpec {
@@ -44,12 +55,14 @@ impl Default for ActionSpec {
         Self {
             steering: Steering::Yaw,
             course_range_deg: 90.0,
+            cruise_speed: None,
         }
     }
 }
 
 impl ActionSpec {
-    /// Checks the course range; the error's key is `{prefix}.course_range_deg`.
+    /// Checks the course range and the cruise speed; the error's key is
+    /// `{prefix}.course_range_deg` or `{prefix}.cruise_speed`.
     pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
         check(
             format!("{prefix}.course_range_deg"),
@@ -57,7 +70,24 @@ impl ActionSpec {
             1.0,
             180.0,
             "°",
-        )
+        )?;
+        match self.cruise_speed {
+            Some(v) if !(v.is_finite() && v > 0.0 && v <= 50.0) => Err(ParamError {
+                key: format!("{prefix}.cruise_speed"),
+                value: format!("{v:?}"),
+                allowed: "a finite value in (0, 50] m/s".into(),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The thrust a vessel at `speed` m/s (over ground) is given for the thrust action
+    /// `a`: `a` capped at [`speed_cap`] of the cruise speed, where there is one.
+    pub fn thrust(&self, a: f64, speed: f64) -> f64 {
+        match self.cruise_speed {
+            Some(cruise) => a.min(speed_cap(cruise, speed)),
+            None => a,
+        }
     }
 
     /// The heading a course action `a` ∈ [−1, 1] asks for, rad counterclockwise from
@@ -73,6 +103,14 @@ impl ActionSpec {
         let off = (course - bearing).sin().atan2((course - bearing).cos());
         (off / self.course_range_deg.to_radians()).clamp(-1.0, 1.0)
     }
+}
+
+/// The most thrust that holds a vessel at `speed` m/s to `cruise`: a proportional loop
+/// around the 0.3 thrust that holds the motorboat at about 5 m/s (the bias of the
+/// simulator's heading-and-speed helm), which settles a few tenths of a m/s above the
+/// cruise speed. A cap, not a command: the policy may always slow down or go astern.
+pub fn speed_cap(cruise: f64, speed: f64) -> f64 {
+    (0.3 + 0.5 * (cruise - speed)).clamp(-1.0, 1.0)
 }
 
 #[cfg(test)]
@@ -122,6 +160,38 @@ mod tests {
             assert_eq!(e.key, "action.course_range_deg");
         }
         assert!(ActionSpec::default().validate("action").is_ok());
+        for bad in [0.0, -1.0, 50.5, f64::NAN, f64::INFINITY] {
+            let spec = ActionSpec {
+                cruise_speed: Some(bad),
+                ..ActionSpec::default()
+            };
+            let e = spec.validate("action").unwrap_err();
+            assert_eq!(e.key, "action.cruise_speed");
+        }
+        let ok = ActionSpec {
+            cruise_speed: Some(5.0),
+            ..ActionSpec::default()
+        };
+        assert!(ok.validate("action").is_ok());
+    }
+
+    #[test]
+    fn cruise_speed_caps_the_thrust_and_never_raises_it() {
+        let free = ActionSpec::default();
+        assert_eq!(free.thrust(0.8, 12.0), 0.8);
+        let capped = ActionSpec {
+            cruise_speed: Some(5.0),
+            ..ActionSpec::default()
+        };
+        // At the cruise speed the cap is the bias; 2 m/s under it, 0.3 + 0.5·2 = 1.3 → 1.
+        assert_eq!(capped.thrust(1.0, 5.0), 0.3);
+        assert_eq!(capped.thrust(1.0, 3.0), 1.0);
+        assert_eq!(capped.thrust(1.0, 5.4), 0.3 + 0.5 * (5.0 - 5.4));
+        // Slowing down and going astern are always allowed.
+        assert_eq!(capped.thrust(0.1, 5.0), 0.1);
+        assert_eq!(capped.thrust(-0.7, 4.0), -0.7);
+        // Far above the cruise speed the cap is full astern.
+        assert_eq!(capped.thrust(1.0, 9.0), -1.0);
     }
 
     #[test]

@@ -35,7 +35,7 @@ pub mod outcome;
 pub mod reward;
 pub mod shaping;
 
-pub use action::{ActionSpec, Steering};
+pub use action::{ActionSpec, Steering, speed_cap};
 pub use error::ParamError;
 pub use observation::{
     LAYOUT_VERSION, ObservationInput, ObservationLayout, ObservationSpec, Slice, YAW_RATE_SCALE,

@@ -206,7 +206,8 @@ impl EncounterEnv {
     /// One decision: `action` = [thrust, yaw] ∈ [−1, 1]² (with `[action] steering =
     /// "course"`, [thrust, course offset], the yaw then the heading loop's, as in the
     /// training scene) for `decision_period` physics steps, the targets' pilots acting at
-    /// each; a bad action is an error and nothing is stepped.
+    /// each, the thrust capped at `[action] cruise_speed` where there is one; a bad action
+    /// is an error and nothing is stepped.
     pub fn step(&mut self, action: [f64; 2]) -> Result<EncounterStep, SimError> {
         let mut a = Action::new(action[0], action[1])
             .map_err(|source| SimError::Action { agent: 0, source })?;
@@ -222,7 +223,11 @@ impl EncounterEnv {
         let mut out = EncounterStep::default();
         for _ in 0..self.config.decision_period {
             self.pilots.act(&mut self.world);
-            self.world.set_action(0, a);
+            // A cruise speed caps the thrust every physics step, as in the training scene.
+            let speed = self.world.body_state(0).linear_velocity.truncate().length();
+            let thrust = self.config.action.thrust(a.thrust(), speed);
+            let capped = Action::new(thrust, a.yaw()).unwrap_or_default();
+            self.world.set_action(0, capped);
             self.world.step();
             let terms = self.reward_terms();
             out.terms += terms;

@@ -77,6 +77,9 @@ pub struct Agent {
     /// The heading loop that holds its course action (`[action] steering = "course"`);
     /// reset with every episode.
     pub course_helm: Helm,
+    /// The thrust action of its last decision, which a cruise speed (`[action]
+    /// cruise_speed`) caps anew every physics step.
+    pub thrust: f64,
 }
 
 /// Per-agent totals over a run, for logs and the `train-scene` summary.
@@ -376,6 +379,7 @@ fn spawn_agents(
             stats: AgentStats::default(),
             traffic: super::TrafficPilot::default(),
             course_helm: Helm::default(),
+            thrust: 0.0,
         });
     }
     Ok(agents)
@@ -795,6 +799,7 @@ impl TrainingScene {
             } else {
                 a
             };
+            self.agents[i].thrust = a.thrust();
             self.world.set_action(i, a);
         }
         Ok(())
@@ -814,6 +819,27 @@ impl TrainingScene {
             .course_yaw(&self.model.spec.action, &input, waypoint, a)
     }
 
+    /// With a cruise speed (`[action] cruise_speed`), every agent's thrust capped at what
+    /// holds its present speed there ([`ActionSpec::thrust`]), as the policy controller
+    /// caps it every physics step.
+    ///
+    /// [`ActionSpec::thrust`]: crate::task::ActionSpec::thrust
+    fn cap_thrust(&mut self) {
+        let action = &self.model.spec.action;
+        if action.cruise_speed.is_none() {
+            return;
+        }
+        for (i, agent) in self.agents.iter().enumerate() {
+            if agent.pending_reset {
+                continue;
+            }
+            let speed = self.world.body_state(i).linear_velocity.truncate().length();
+            let a = self.world.vessels[i].action;
+            let capped = Action::new(action.thrust(agent.thrust, speed), a.yaw());
+            self.world.set_action(i, capped.unwrap_or_default());
+        }
+    }
+
     /// Vessel `i`'s state as a helm reads it, over one decision.
     pub(crate) fn controller_input(&self, i: usize) -> ControllerInput {
         let spec = &self.model.spec;
@@ -831,6 +857,7 @@ impl TrainingScene {
         batch.rewards.iter_mut().for_each(|r| *r = 0.0);
         let mut step_terms = Vec::with_capacity(n);
         for _ in 0..self.model.spec.decision_period {
+            self.cap_thrust();
             self.world.step();
             (0..n)
                 .into_par_iter()

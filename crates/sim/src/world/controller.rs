@@ -95,7 +95,8 @@ pub enum ControllerSpec {
         #[serde(default = "default_radius")]
         radius: f64,
         /// A cruise speed, m/s: the policy's thrust is capped to what holds the vessel at
-        /// it (it may still slow down). Default: none, the policy's own speed.
+        /// it (it may still slow down). Default: the cruise speed the policy was trained
+        /// to (`[action] cruise_speed` of its file), or none, the policy's own speed.
         #[serde(default)]
         speed: Option<f64>,
     },

@@ -9,7 +9,7 @@ use glam::DVec2;
 
 use super::controller::{Controller, ControllerInput, Helm, Perception};
 use crate::policy::{Policy, PolicyError};
-use crate::task::{ObservationInput, Steering, observe};
+use crate::task::{ObservationInput, Steering, observe, speed_cap};
 
 /// A policy pilot: the sensors and waypoint progress of one vessel, and the action the
 /// policy chose at the last decision.
@@ -53,7 +53,8 @@ impl PolicyPilot {
     /// A pilot for `policy` along `waypoints` (switching within `radius` m) of a vessel of
     /// top speed `max_speed` (m/s), observing through the policy's own sensors; with
     /// `cruise` (m/s), its thrust is held to what keeps the vessel at that speed or under
-    /// ([`speed_cap`]).
+    /// ([`speed_cap`]); without, at the cruise speed the policy was trained to
+    /// (`[action] cruise_speed` of its file), if any.
     pub fn new(
         policy: Arc<Policy>,
         waypoints: Vec<[f64; 2]>,
@@ -62,6 +63,7 @@ impl PolicyPilot {
         cruise: Option<f64>,
     ) -> Self {
         let len = policy.sensors.layout().len;
+        let cruise = cruise.or(policy.sensors.action.cruise_speed);
         Self {
             policy,
             waypoints,
@@ -78,14 +80,6 @@ impl PolicyPilot {
             helm: Helm::default(),
         }
     }
-}
-
-/// The most thrust that holds a vessel at `speed` m/s to `cruise`: a proportional loop
-/// around the helm's 0.3 bias (see [`super::controller::Helm`]), which settles a few
-/// tenths of a m/s above the cruise speed. A cap, not a command: the policy may always
-/// slow down or go astern.
-pub fn speed_cap(cruise: f64, speed: f64) -> f64 {
-    (0.3 + 0.5 * (cruise - speed)).clamp(-1.0, 1.0)
 }
 
 impl Controller for PolicyPilot {
