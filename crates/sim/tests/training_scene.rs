@@ -71,6 +71,21 @@ fn observations_stay_inside_the_layout_bounds() {
     assert!(rewards.iter().all(|r| r.is_finite()));
 }
 
+/// A calm single-agent scene of a 5 km area with `action`, its waypoint `north` m due
+/// north of the vessel and episodes long enough not to end on their own.
+fn far_waypoint_scene(action: aeolus_sim::task::ActionSpec, north: f64) -> TrainingScene {
+    let spec = TrainingSpec {
+        area_size: 5000.0,
+        max_steps: Some(100_000),
+        action,
+        ..calm_single()
+    };
+    let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
+    let here = scene.world.centre_of_gravity(0).truncate();
+    scene.agents[0].waypoint = here + DVec2::new(0.0, north);
+    scene
+}
+
 fn calm_single() -> TrainingSpec {
     TrainingSpec {
         grid: 1,
@@ -412,19 +427,12 @@ fn a_course_action_holds_its_offset_from_the_waypoints_bearing() {
     // off, after 30 s each vessel's heading sits at that offset from the bearing, within
     // the loop's few degrees; under yaw steering the same action is a steady turn.
     let heading_off = |steering, a: f64| {
-        let spec = TrainingSpec {
-            area_size: 5000.0,
-            max_steps: Some(100_000),
-            action: ActionSpec {
-                steering,
-                course_range_deg: 60.0,
-                ..ActionSpec::default()
-            },
-            ..calm_single()
+        let action = ActionSpec {
+            steering,
+            course_range_deg: 60.0,
+            ..ActionSpec::default()
         };
-        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
-        let here = scene.world.centre_of_gravity(0).truncate();
-        scene.agents[0].waypoint = here + DVec2::new(0.0, 2000.0);
+        let mut scene = far_waypoint_scene(action, 2000.0);
         let mut batch = scene.new_batch();
         let mut offs = Vec::new();
         for _ in 0..300 {
@@ -462,19 +470,12 @@ fn a_cruise_speed_holds_full_thrust_to_it() {
     // last 10 s settles just above it (the cap's proportional loop, as the benchmark's
     // policy controller); free, the motorboat runs past 10 m/s (its top speed is 20).
     let speeds = |cruise_speed| {
-        let spec = TrainingSpec {
-            area_size: 5000.0,
-            max_steps: Some(100_000),
-            action: ActionSpec {
-                steering: Steering::Course,
-                cruise_speed,
-                ..ActionSpec::default()
-            },
-            ..calm_single()
+        let action = ActionSpec {
+            steering: Steering::Course,
+            cruise_speed,
+            ..ActionSpec::default()
         };
-        let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
-        let here = scene.world.centre_of_gravity(0).truncate();
-        scene.agents[0].waypoint = here + DVec2::new(0.0, 2400.0);
+        let mut scene = far_waypoint_scene(action, 2400.0);
         let mut batch = scene.new_batch();
         (0..400)
             .map(|_| {

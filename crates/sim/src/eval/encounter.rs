@@ -224,8 +224,7 @@ impl EncounterEnv {
         for _ in 0..self.config.decision_period {
             self.pilots.act(&mut self.world);
             // A cruise speed caps the thrust every physics step, as in the training scene.
-            let speed = self.world.body_state(0).linear_velocity.truncate().length();
-            let thrust = self.config.action.thrust(a.thrust(), speed);
+            let thrust = self.config.action.thrust(a.thrust(), self.world.speed(0));
             let capped = Action::new(thrust, a.yaw()).unwrap_or_default();
             self.world.set_action(0, capped);
             self.world.step();

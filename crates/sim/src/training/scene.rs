@@ -566,7 +566,7 @@ impl TrainingScene {
             } else {
                 0.0
             };
-            let now = self.world.body_state(j).linear_velocity.truncate().length();
+            let now = self.world.speed(j);
             let speed = now.max(made_good);
             if speed < 1.0 {
                 return None;
@@ -833,9 +833,8 @@ impl TrainingScene {
             if agent.pending_reset {
                 continue;
             }
-            let speed = self.world.body_state(i).linear_velocity.truncate().length();
             let a = self.world.vessels[i].action;
-            let capped = Action::new(action.thrust(agent.thrust, speed), a.yaw());
+            let capped = Action::new(action.thrust(agent.thrust, self.world.speed(i)), a.yaw());
             self.world.set_action(i, capped.unwrap_or_default());
         }
     }

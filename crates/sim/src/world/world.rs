@@ -243,15 +243,19 @@ impl World {
         f.y.atan2(f.x)
     }
 
+    /// Vessel `i`'s speed over ground (its horizontal velocity's length), m/s.
+    pub fn speed(&self, i: usize) -> f64 {
+        self.body_state(i).linear_velocity.truncate().length()
+    }
+
     /// Vessel `i`'s state as a helm reads it (its centre of gravity, heading, speed over
     /// ground and yaw rate), for a command held `dt` s.
     pub fn controller_input(&self, i: usize, dt: f64) -> super::ControllerInput {
-        let s = self.body_state(i);
         super::ControllerInput {
             position: self.centre_of_gravity(i).truncate().to_array(),
             heading: self.heading(i),
-            speed: s.linear_velocity.truncate().length(),
-            yaw_rate: s.angular_velocity.z,
+            speed: self.speed(i),
+            yaw_rate: self.body_state(i).angular_velocity.z,
             dt,
         }
     }
