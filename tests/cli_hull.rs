@@ -62,8 +62,8 @@ fn a_bare_mesh_needs_a_mass_and_takes_one() {
 
 #[test]
 fn broken_inputs_fail_with_a_message() {
-    let dir = std::env::temp_dir().join(format!("aeolus-cli-hull-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let toml = dir.join("v.toml");
     std::fs::write(&toml, "name = \"x\"\nmesh = \"nothere.obj\"\nmass = 10.0\ncentre_of_gravity = [0.0, 0.0, 0.0]\nmax_speed = 3.0\n").unwrap();
     let out = aeolus(&["hull", "stats", toml.to_str().unwrap()]);

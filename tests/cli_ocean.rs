@@ -73,8 +73,8 @@ fn the_same_seed_prints_the_same_sea() {
 
 #[test]
 fn a_config_file_sets_parameters_and_flags_override_it() {
-    let dir = std::env::temp_dir().join(format!("aeolus-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let path = dir.join("sea.toml");
     std::fs::write(
         &path,
@@ -94,8 +94,8 @@ fn a_config_file_sets_parameters_and_flags_override_it() {
 
 #[test]
 fn the_heightmap_is_a_png_of_a_real_surface() {
-    let dir = std::env::temp_dir().join(format!("aeolus-png-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let path = dir.join("sea.png");
     let out = aeolus(&[
         "ocean",

@@ -8,8 +8,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("aeolus-{name}-{}.mcap", std::process::id()))
+/// A scratch directory, removed when dropped, and the recording `name.mcap` in it.
+fn temp(name: &str) -> (tempfile::TempDir, PathBuf) {
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join(format!("{name}.mcap"));
+    (scratch, path)
 }
 
 fn spawn(args: &[&str]) -> Child {
@@ -68,7 +71,7 @@ fn interrupt_once_recording(child: Child, path: &Path, name: &str) -> serde_json
 
 #[test]
 fn kill_9_leaves_a_recording_a_seeking_reader_opens() {
-    let path = temp("kill9");
+    let (_scratch, path) = temp("kill9");
     let out = path.to_str().unwrap();
     let mut child = spawn(&[
         "run",
@@ -91,12 +94,11 @@ fn kill_9_leaves_a_recording_a_seeking_reader_opens() {
         "{:?}",
         summary.channels
     );
-    std::fs::remove_file(&path).ok();
 }
 
 #[test]
 fn sigterm_finishes_the_recording_and_prints_the_summary() {
-    let path = temp("term");
+    let (_scratch, path) = temp("term");
     let out = path.to_str().unwrap();
     let child = spawn(&[
         "run",
@@ -117,12 +119,11 @@ fn sigterm_finishes_the_recording_and_prints_the_summary() {
         .filter(|m| m.as_ref().unwrap().channel.topic == "/tf")
         .count() as u64;
     assert_eq!(tf, frames);
-    std::fs::remove_file(&path).ok();
 }
 
 #[test]
 fn ctrl_c_stops_the_training_scene_with_its_statistics() {
-    let path = temp("scene-int");
+    let (_scratch, path) = temp("scene-int");
     let out = path.to_str().unwrap();
     let child = spawn(&[
         "train-scene",
@@ -154,14 +155,13 @@ fn ctrl_c_stops_the_training_scene_with_its_statistics() {
         None,
         "--no-ocean-patch recorded a sea patch"
     );
-    std::fs::remove_file(&path).ok();
 }
 
 #[test]
 fn a_failed_write_stops_the_run_with_the_os_reason_and_its_summary() {
     // A file-size limit makes the kernel refuse a write past 200 KiB (EFBIG), as a full
     // disk would (ENOSPC); SIGXFSZ is ignored so that the write fails instead of killing.
-    let path = temp("efbig");
+    let (_scratch, path) = temp("efbig");
     let script = format!(
         "trap '' XFSZ; ulimit -f 200; exec '{}' run --duration 600 --quiet --out '{}' --force",
         env!("CARGO_BIN_EXE_aeolus"),
@@ -193,7 +193,6 @@ fn a_failed_write_stops_the_run_with_the_os_reason_and_its_summary() {
         .unwrap_or(0);
     assert_eq!(Some(on_disk), v["recording"]["frames"].as_u64());
     assert!(std::fs::metadata(&path).unwrap().len() <= 200 * 1024);
-    std::fs::remove_file(&path).ok();
 }
 
 #[test]
@@ -218,8 +217,8 @@ fn dev_null_is_a_valid_output_and_dev_full_says_why_it_fails() {
 
 #[test]
 fn ctrl_c_stops_an_evaluation_with_the_runs_done() {
-    let dir = std::env::temp_dir().join(format!("aeolus-eval-int-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().join("out");
     let out = dir.to_str().unwrap();
     let child = spawn(&[
         "eval",
@@ -254,5 +253,4 @@ fn ctrl_c_stops_an_evaluation_with_the_runs_done() {
             .unwrap()
             .contains("Interrupted")
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

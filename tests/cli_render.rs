@@ -59,11 +59,11 @@ fn scenario(dir: &Path) -> String {
     path.display().to_string()
 }
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("aeolus-cli-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A scratch directory, removed when dropped, and its path.
+fn temp() -> (tempfile::TempDir, std::path::PathBuf) {
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
+    (scratch, dir)
 }
 
 /// The output folder of each camera in `aeolus render`'s summary, in order.
@@ -88,7 +88,7 @@ fn rle_pixels(counts: &[serde_json::Value]) -> u64 {
 
 #[test]
 fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
-    let dir = temp("boxes");
+    let (_scratch, dir) = temp();
     let out = dir.join("frames");
     let summary = render(
         &scenario(&dir),
@@ -165,12 +165,11 @@ fn frames_come_with_coco_boxes_that_match_the_projected_hull() {
     }
     // Head-on and centred: the box straddles the image's middle column.
     assert!(b[0] < 160.0 && b[0] + b[2] > 160.0);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_chase_camera_labels_the_vessel_it_follows() {
-    let dir = temp("chase");
+    let (_scratch, dir) = temp();
     let out = dir.join("frames");
     render(
         &scenario(&dir),
@@ -195,12 +194,11 @@ fn a_chase_camera_labels_the_vessel_it_follows() {
         .map(|a| a["vessel"].as_str().unwrap())
         .collect();
     assert!(names.contains(&"ego"), "{names:?}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn bad_render_options_are_named() {
-    let dir = temp("errors");
+    let (_scratch, dir) = temp();
     let path = scenario(&dir);
     let out = dir.join("frames");
     for (flags, message) in [
@@ -234,12 +232,11 @@ fn bad_render_options_are_named() {
         let stderr = String::from_utf8_lossy(&run.stderr);
         assert!(stderr.contains(message), "{flags:?}: {stderr}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_dataset_follows_the_curriculum_into_three_coco_splits() {
-    let dir = temp("dataset");
+    let (_scratch, dir) = temp();
     let run = aeolus(&[
         "dataset",
         "--limit",
@@ -314,7 +311,6 @@ fn the_dataset_follows_the_curriculum_into_three_coco_splits() {
         assert_eq!(s["beaufort"], 1.0);
         assert_eq!(s["distance_lengths"], 5.0);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Frame 0 of `scenario` (TOML text) at 320 × 240 through a 40° lens: its RGB bytes and
@@ -343,7 +339,7 @@ fn first_frame(dir: &Path, name: &str, scenario: &str) -> (Vec<u8>, usize) {
 
 #[test]
 fn at_night_a_vessel_is_seen_by_its_navigation_lights() {
-    let dir = temp("night");
+    let (_scratch, dir) = temp();
     let mean = |rgb: &[u8]| rgb.iter().map(|&c| f64::from(c)).sum::<f64>() / rgb.len() as f64;
     let (day, _) = first_frame(&dir, "day", HEAD_ON);
     let (night, labels) = first_frame(
@@ -373,7 +369,6 @@ fn at_night_a_vessel_is_seen_by_its_navigation_lights() {
         "a red lamp by day"
     );
     assert_eq!(labels, 1);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The vessel names of each image's labels in a COCO file, and whether any is truncated.
@@ -406,7 +401,7 @@ fn read_json(path: &Path) -> serde_json::Value {
 
 #[test]
 fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
-    let dir = temp("cameras");
+    let (_scratch, dir) = temp();
     let path = scenario(&dir);
     let render = |out: &Path, cameras: &[&str]| {
         let mut flags = vec![
@@ -467,12 +462,11 @@ fn several_cameras_draw_the_same_instants_into_folders_of_their_own() {
         .collect();
     // The ego heads east, so its box moves right in a camera looking north.
     assert!(ego_box(ids[1])[0] > ego_box(ids[0])[0] + 1.0);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_scenario_names_its_own_cameras_and_the_command_line_replaces_them() {
-    let dir = temp("scenario-cameras");
+    let (_scratch, dir) = temp();
     let listed = dir.join("listed.toml");
     std::fs::write(
         &listed,
@@ -522,7 +516,6 @@ fn a_scenario_names_its_own_cameras_and_the_command_line_replaces_them() {
             assert!(stderr.contains(message), "{cameras}: {stderr}");
         }
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The size of a PNG file, pixels.
@@ -534,7 +527,7 @@ fn png_size(file: &Path) -> (u32, u32) {
 
 #[test]
 fn a_scenarios_camera_may_have_its_own_size_and_field_of_view() {
-    let dir = temp("scenario-camera-sizes");
+    let (_scratch, dir) = temp();
     let listed = dir.join("sized.toml");
     std::fs::write(
         &listed,
@@ -588,5 +581,4 @@ fn a_scenarios_camera_may_have_its_own_size_and_field_of_view() {
     assert_eq!(run.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("cameras[1].width"), "{stderr}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -67,8 +67,8 @@ fn the_default_scenario_runs_and_summarises_every_vessel() {
 
 #[test]
 fn bad_scenarios_fail_with_the_file_and_key() {
-    let dir = std::env::temp_dir().join(format!("aeolus-cli-run-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let path = dir.join("s.toml");
     let shipped =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/head_on.toml");
@@ -86,8 +86,8 @@ fn bad_scenarios_fail_with_the_file_and_key() {
 
 #[test]
 fn a_recording_never_overwrites_its_scenario_or_a_file_that_is_not_a_recording() {
-    let dir = std::env::temp_dir().join(format!("aeolus-out-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let scenario = dir.join("victim.toml");
     let original = std::fs::read(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/head_on.toml"),
@@ -127,7 +127,6 @@ fn a_recording_never_overwrites_its_scenario_or_a_file_that_is_not_a_recording()
     // An existing recording is overwritten as before.
     assert!(std::fs::read(&notes).unwrap().starts_with(b"\x89MCAP0\r\n"));
     assert!(run(n, false).status.success());
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

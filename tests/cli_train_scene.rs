@@ -10,17 +10,18 @@ fn aeolus(args: &[&str]) -> std::process::Output {
         .expect("the aeolus binary runs")
 }
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("aeolus-cli-train-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A scratch directory, removed when dropped, and the path `name` in it.
+fn temp(name: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join(name);
+    (scratch, path)
 }
 
 #[test]
 fn a_small_scene_runs_records_its_sensors_and_reports_every_agent() {
-    let config = temp("small.toml");
+    let (_config_dir, config) = temp("small.toml");
     std::fs::write(&config, "grid = 2\nagents_per_area = 1\n[camera]\n").unwrap();
-    let mcap_path = temp("scene.mcap");
+    let (_mcap_path_dir, mcap_path) = temp("scene.mcap");
     let out = aeolus(&[
         "train-scene",
         "--config",
@@ -76,7 +77,7 @@ fn a_small_scene_runs_records_its_sensors_and_reports_every_agent() {
 
 #[test]
 fn a_bad_configuration_names_the_key() {
-    let config = temp("bad.toml");
+    let (_config_dir, config) = temp("bad.toml");
     std::fs::write(&config, "grid = 2\narenas = 3\n").unwrap();
     let out = aeolus(&[
         "train-scene",

@@ -19,8 +19,8 @@ pub struct EvalArgs {
     pub suite: String,
     /// The own ship's controller: `autopilot` (no collision avoidance), `velocity_obstacle`
     /// or `sbmpc` (on its radar; add `:truth` for ground truth), `sbmpc_stand_on` (SB-MPC
-    /// that holds course for a vessel it stands on for until 75 m), or `policy:PATH` (an
-    /// exported policy).
+    /// that holds course for a vessel it stands on for until 80 m), or `policy:PATH` (an
+    /// exported policy, from the working folder, or `builtin:NAME`).
     #[arg(long, default_value = "autopilot")]
     pub own: String,
     /// Runs of every case (they differ by the sea's seed).

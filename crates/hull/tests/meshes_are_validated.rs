@@ -76,8 +76,8 @@ fn absurd_scales_warn() {
 
 #[test]
 fn obj_and_stl_round_trip_and_broken_files_fail_cleanly() {
-    let dir = std::env::temp_dir().join(format!("aeolus-hull-io-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let mesh = HullShape::Wigley {
         length: 12.0,
         beam: 4.0,
@@ -160,8 +160,8 @@ fn the_wigley_hull_displaces_four_ninths_of_lbt() {
 
 #[test]
 fn broken_files_say_what_is_wrong_and_where() {
-    let dir = std::env::temp_dir().join(format!("aeolus-hull-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     let load = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
         std::fs::write(&path, bytes).unwrap();
@@ -216,5 +216,4 @@ fn broken_files_say_what_is_wrong_and_where() {
     );
     let err = load("tiny.stl", b"\x00\x01");
     assert!(err.contains("84-byte header"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -24,6 +24,24 @@ def test_the_autopilot_collides_and_velocity_obstacles_pass_imazu_01(tmp_path):
     assert safe["tallies"][-1]["family"] == "all" and safe["tallies"][-1]["runs"] == 1
 
 
+def test_a_relative_policy_path_is_found_from_the_working_folder(tmp_path, monkeypatch):
+    """A policy path is the caller's, from its working folder; the suite file, in a folder
+    of its own, does not move it."""
+    suites = tmp_path / "suites"
+    suites.mkdir()
+    suite = suites / "one.toml"
+    suite.write_text(
+        'name = "one"\nsea = { calm = {} }\n[[cases]]\nname = "head-on"\n'
+        'targets = [{ course_deg = 180.0, expect = "head_on" }]\n'
+    )
+    (tmp_path / "mine.safetensors").write_bytes(aeolus._aeolus.builtin_policy("colav"))
+    monkeypatch.chdir(tmp_path)
+    report = evaluate("mine.safetensors", "suites/one.toml")
+    assert report["own"] == "policy:mine.safetensors" and len(report["cases"]) == 1
+    with pytest.raises(aeolus.AssetError, match=str(tmp_path / "nonesuch.safetensors")):
+        evaluate("nonesuch.safetensors", "suites/one.toml")
+
+
 def test_bad_suites_and_controllers_are_named():
     with pytest.raises(aeolus.ConfigError, match="own"):
         evaluate("teleport", "imazu")
@@ -69,3 +87,15 @@ def test_a_callable_is_evaluated_decision_by_decision(tmp_path):
     assert case["collided_with"] == ["target1"] and not case["success"]
     assert report["own"] == "callable:autopilot_action"
     assert report["tallies"][-1]["runs"] == 1 and report["tallies"][-1]["collisions"] == 1
+
+
+def test_the_shipped_validation_suite_is_the_generators_seed_2():
+    """`assets/suites/validation.toml`, the trainer's benchmark suite, is `aeolus suite random
+    --n 100 --seed 2`: a hundred cases of one to three targets, none of the reported seed 1's."""
+    import os
+
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "..", "assets", "suites", "validation.toml")
+    names = aeolus.Encounter(path).case_names()
+    assert len(names) == 100
+    text = open(path).read()
+    assert "seed 2" in text and 'name = "validation"' in text

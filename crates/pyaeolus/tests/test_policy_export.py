@@ -105,3 +105,26 @@ def test_the_shipped_policy_loads_by_name_and_fine_tunes():
     with torch.no_grad():
         again = model.act(torch.from_numpy(rms.normalise(obs))).double().numpy()
     assert np.abs(again - actions).max() <= 1e-5
+
+
+def test_a_builtin_policy_is_written_once_and_removed_at_exit(tmp_path):
+    """`policy_file("builtin:NAME")` hands readers that want a file one copy of the shipped
+    bytes a process, and the process leaves no copy behind in the temporary folder."""
+    import os
+    import subprocess
+    import sys
+
+    from aeolus.policy import policy_file
+
+    first = policy_file("builtin:colav")
+    assert policy_file("builtin:colav") == first
+    with open(first, "rb") as f:
+        assert f.read() == aeolus._aeolus.builtin_policy("colav")
+    assert policy_file(str(tmp_path / "mine.safetensors")) == str(tmp_path / "mine.safetensors")
+    # In a process of its own (its temporary folder tmp_path), the copy is gone once it exits.
+    code = "from aeolus.policy import policy_file; import os; p = policy_file('builtin:colav'); print(p, os.path.exists(p))"
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    path, existed = out.stdout.split()
+    assert existed == "True" and os.path.dirname(path) == str(tmp_path)
+    assert not os.path.exists(path)

@@ -130,6 +130,7 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "course/colav.toml",
         "course/ppo.toml",
         "course/slow.toml",
+        "course/refine.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -646,3 +647,92 @@ def test_an_update_in_which_no_episode_ended_records_its_rates_as_nan_not_zero()
     ended.returns, ended.length_ratios, ended.reached = [1.0, 3.0, 2.0, 0.0], [0.5] * 4, 1
     record = _record(1, 8, 8, 1.0, ended, {})
     assert record["success_rate"] == 0.25 and record["mean_return"] == 1.5
+
+
+def test_a_benchmark_judges_the_policy_as_it_trains_and_keeps_the_best(tmp_path):
+    """`benchmark`: every `benchmark_every` updates and at the end the policy runs the suite;
+    the tallies are in the history, and the kept `best.safetensors` is the best of them
+    (most successes, then score), which the benchmark run again on that file reproduces."""
+    from aeolus.eval import evaluate
+    from aeolus.train.benchmark import better
+    from aeolus.train.trainer import PPOConfig, train
+
+    suite = tmp_path / "two.toml"
+    suite.write_text(
+        'name = "two"\nsea = { calm = {} }\n'
+        '[[cases]]\nname = "head-on"\ntargets = [{ course_deg = 180.0, expect = "head_on" }]\n'
+        '[[cases]]\nname = "alone"\ntargets = []\n'
+    )
+    env = aeolus.VecEnv({"grid": 1, "agents_per_area": 2, "islands": False, "sea": {"calm": {}}})
+    config = PPOConfig(
+        total_steps=640, buffer_size=128, batch_size=64, hidden=[16, 8], epochs=1,
+        benchmark=str(suite), benchmark_every=2,
+    )
+    out = tmp_path / "run"
+    run = train(env, config, out=str(out))
+    history = run["history"]
+    judged = [r for r in history if "benchmark/success_rate" in r]
+    # Updates 2 and 4, and the last (5); and before the first, the policy it starts from.
+    assert [r["update"] for r in judged] == [2, 4, 5]
+    assert all("benchmark/success_rate" not in r for r in history if r["update"] in (1, 3))
+    judged = [{"update": 0, "steps": 0, **run["benchmark_start"]}] + judged
+    best = json.loads((out / "best.json").read_text())
+    tallies = [{k[len("benchmark/"):]: v for k, v in r.items() if k.startswith("benchmark/")} for r in judged]
+    winner = 0
+    for k in range(1, len(tallies)):
+        if better(tallies[k], tallies[winner]):
+            winner = k
+    assert best["update"] == judged[winner]["update"] and best["steps"] == judged[winner]["steps"]
+    # Judging draws on no random stream: the run trains as it does without it.
+    plain = train(aeolus.VecEnv({"grid": 1, "agents_per_area": 2, "islands": False, "sea": {"calm": {}}}),
+                  PPOConfig(total_steps=640, buffer_size=128, batch_size=64, hidden=[16, 8], epochs=1))
+    for a, b in zip(plain["model"].state_dict().values(), run["model"].state_dict().values()):
+        assert torch.equal(a, b)
+    assert plain["benchmark_start"] is None
+    again = evaluate(str(out / "best.safetensors"), suite)["tallies"][-1]
+    assert again["success_rate"] == best["tallies"]["success_rate"]
+    assert again["mean_score"] == pytest.approx(best["tallies"]["mean_score"], abs=1e-12)
+    # Bad settings are named before any training.
+    with pytest.raises(aeolus.ConfigError) as e:
+        train(env, PPOConfig(total_steps=64, benchmark=str(tmp_path / "nonesuch.toml")))
+    assert e.value.key == "benchmark"
+    with pytest.raises(aeolus.ConfigError) as e:
+        train(env, PPOConfig(total_steps=64, benchmark="imazu", benchmark_every=0))
+    assert e.value.key == "benchmark_every"
+    # The command line's options reach it.
+    from aeolus.train.cli import main
+
+    scene = tmp_path / "scene.toml"
+    scene.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n')
+    args = ["--config", str(scene), "--buffer-size", "128", "--batch-size", "64", "--total-steps", "256"]
+    assert main(args + ["--hidden", "16", "8", "--benchmark", str(suite), "--benchmark-every", "1",
+                        "--out", str(tmp_path / "cli")]) == 0
+    kept = json.loads((tmp_path / "cli" / "best.json").read_text())
+    assert kept["suite"] == str(suite) and kept["update"] in (0, 1, 2)
+
+
+def test_the_benchmark_keeps_the_most_successful_policy_then_the_best_scored(tmp_path, monkeypatch):
+    """`run_benchmark` keeps the export whose tallies are best so far (success, then mean
+    score; the first of equals), file and record, whatever order they come in."""
+    import aeolus.eval
+    from aeolus.train.benchmark import BEST_FILE, best_so_far, run_benchmark
+
+    scripted = iter([(0.2, 0.9), (0.5, 0.1), (0.5, 0.3), (0.5, 0.3), (0.4, 1.0)])
+
+    def fake_evaluate(path, suite, repeat=1):
+        success, score = next(scripted)
+        keys = ("collisions", "terrain_collisions", "colreg_pass_rate", "median_min_separation")
+        return {"tallies": [{"success_rate": success, "mean_score": score, **{k: 0.0 for k in keys}}]}
+
+    monkeypatch.setattr(aeolus.eval, "evaluate", fake_evaluate)
+    best = None
+    for update in range(1, 6):
+        def export(path, update=update):
+            with open(path, "w") as f:
+                f.write(f"policy of update {update}")
+
+        tallies, best = run_benchmark(export, "suite.toml", 1, str(tmp_path), update, 100 * update, best)
+        assert best_so_far(str(tmp_path)) == best
+    assert best["update"] == 3 and best["steps"] == 300
+    assert best["tallies"]["success_rate"] == 0.5 and best["tallies"]["mean_score"] == 0.3
+    assert (tmp_path / BEST_FILE).read_text() == "policy of update 3"

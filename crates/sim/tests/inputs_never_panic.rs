@@ -202,9 +202,8 @@ proptest! {
 
 /// Loads `bytes` as the mesh file `name`: an error, or a mesh whose every vertex is finite.
 fn mesh_file(name: &str, bytes: &[u8]) {
-    let dir = std::env::temp_dir().join(format!("aeolus-fuzz-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("{:?}-{name}", std::thread::current().id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join(name);
     std::fs::write(&path, bytes).unwrap();
     if let Ok(mesh) = load_mesh(&path, UpAxis::Z, 1.0) {
         assert!(mesh.vertices.iter().all(|v| v.is_finite()));

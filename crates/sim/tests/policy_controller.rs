@@ -151,8 +151,8 @@ fn a_tanh_squashed_policy_takes_the_tanh_of_its_output_and_an_unknown_squash_is_
 
 #[test]
 fn a_policy_steers_a_vessel_through_its_waypoints() {
-    let dir = std::env::temp_dir().join(format!("aeolus-policy-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     std::fs::write(
         dir.join("steer.safetensors"),
         steering_policy(LAYOUT_VERSION),
@@ -199,8 +199,8 @@ fn a_policy_steers_a_vessel_through_its_waypoints() {
 
 #[test]
 fn a_policy_for_another_layout_or_a_missing_file_is_refused_by_name() {
-    let dir = std::env::temp_dir().join(format!("aeolus-policy-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     std::fs::write(
         dir.join("old.safetensors"),
         steering_policy(LAYOUT_VERSION + 1),
@@ -236,8 +236,8 @@ fn a_policy_observes_through_the_sensors_it_was_trained_with() {
     let p = Policy::from_bytes(&bytes, "nine").unwrap();
     assert_eq!(p.sensors.sonar.rays, 9);
     assert_eq!(p.observation_length(), p.sensors.layout().len);
-    let dir = std::env::temp_dir().join(format!("aeolus-policy-nine-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     std::fs::write(dir.join("nine.safetensors"), &bytes).unwrap();
     let spec = policy_trial("nine.safetensors", None, 60.0, vec![[150.0, 100.0]]);
     let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
@@ -268,8 +268,8 @@ fn a_policy_observes_through_the_sensors_it_was_trained_with() {
 fn a_cruise_speed_caps_the_policys_thrust() {
     // Full thrust: about 20 m/s on calm water; held to 5 m/s, it cruises at 5 and a few
     // tenths (the proportional cap's steady error).
-    let dir = std::env::temp_dir().join(format!("aeolus-policy-cruise-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     std::fs::write(
         dir.join("full.safetensors"),
         steering_policy_with(LAYOUT_VERSION, 1.0, 50, None),
@@ -344,8 +344,8 @@ fn a_course_steering_policy_is_held_on_its_course_by_the_heading_loop() {
         };
         vec![("scene".to_string(), serde_json::to_string(&spec).unwrap())]
     };
-    let dir = std::env::temp_dir().join(format!("aeolus-policy-course-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
     for (file, steering) in [("course", Steering::Course), ("yaw", Steering::Yaw)] {
         let bytes = affine_policy(LAYOUT_VERSION, [0.5, -0.5], 0.0, 50, scene(steering));
         assert_eq!(

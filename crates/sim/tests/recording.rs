@@ -38,7 +38,8 @@ fn read(path: &Path) -> Vec<Recorded> {
 fn a_recording_has_every_channel_with_its_schema_and_count() {
     let mut spec = load_scenario(&scenario("islands.toml")).unwrap();
     spec.duration = 2.0;
-    let path = std::env::temp_dir().join(format!("aeolus-rec-{}.mcap", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join("rec.mcap");
     let options = RunOptions {
         record: Some(&path),
         stop: None,
@@ -105,7 +106,8 @@ fn a_recording_has_every_channel_with_its_schema_and_count() {
 #[test]
 fn an_interrupted_run_leaves_a_readable_recording() {
     let spec = load_scenario(&scenario("head_on.toml")).unwrap();
-    let path = std::env::temp_dir().join(format!("aeolus-stop-{}.mcap", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join("stop.mcap");
     let stop = AtomicBool::new(false);
     let options = RunOptions {
         record: Some(&path),
@@ -141,7 +143,8 @@ fn states_carry_the_course_over_ground_and_the_ocean_patch_can_be_left_out() {
     let mut spec = load_scenario(&scenario("head_on.toml")).unwrap();
     spec.duration = 2.0;
     spec.recording.ocean = false;
-    let path = std::env::temp_dir().join(format!("aeolus-rec-lean-{}.mcap", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join("rec-lean.mcap");
     let options = RunOptions {
         record: Some(&path),
         stop: None,
@@ -167,7 +170,6 @@ fn states_carry_the_course_over_ground_and_the_ocean_patch_can_be_left_out() {
         let diff = (course - heading + 540.0).rem_euclid(360.0) - 180.0;
         assert!(diff.abs() < 10.0, "course {course}° vs heading {heading}°");
     }
-    std::fs::remove_file(&path).ok();
 }
 
 /// The summary a seeking reader finds at the end of `bytes`, and the messages it reaches
@@ -185,7 +187,8 @@ fn indexed(bytes: &[u8]) -> (mcap::Summary, usize) {
 
 #[test]
 fn a_recording_is_whole_on_disk_at_every_checkpoint_before_it_is_finished() {
-    let path = std::env::temp_dir().join(format!("aeolus-ckpt-{}.mcap", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let path = scratch.path().join("ckpt.mcap");
     let mut file = aeolus_sim::recording::McapFile::create(&path).unwrap();
     // Created: already a valid, empty recording.
     let (summary, n) = indexed(&std::fs::read(&path).unwrap());
@@ -228,5 +231,4 @@ fn a_recording_is_whole_on_disk_at_every_checkpoint_before_it_is_finished() {
     file.finish().unwrap();
     let (summary, n) = indexed(&std::fs::read(&path).unwrap());
     assert_eq!((n, summary.stats.unwrap().message_count), (160, 160));
-    std::fs::remove_file(&path).ok();
 }

@@ -272,7 +272,8 @@ fn points_have_exactly_two_coordinates() {
 
 #[test]
 fn a_vessel_too_heavy_to_float_is_refused_and_a_suspicious_one_warned_of() {
-    let dir = std::env::temp_dir().join(format!("aeolus-heavy-{}", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().join("out");
     aeolus_hull::library::write_builtin_vessels(&dir).unwrap();
     let text = std::fs::read_to_string(dir.join("motorboat.toml")).unwrap();
     let mass_line = text.lines().find(|l| l.starts_with("mass =")).unwrap();
@@ -311,7 +312,6 @@ fn a_vessel_too_heavy_to_float_is_refused_and_a_suspicious_one_warned_of() {
         warnings[0].contains("vessels[0].start.speed"),
         "{warnings:?}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

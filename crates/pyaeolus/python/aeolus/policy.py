@@ -11,6 +11,7 @@ steering it was trained with.
 
 from __future__ import annotations
 
+import atexit
 import json
 import os
 import tempfile
@@ -25,6 +26,22 @@ from .config import steering
 __all__ = ["LoadedPolicy", "builtin_policies", "load_policy", "policy_file"]
 
 BUILTIN = "builtin:"
+
+# The builtin policies written to files by `policy_file`, one file a name for the process,
+# removed when it exits.
+_written: dict[str, str] = {}
+
+
+def _remove_written() -> None:
+    for path in _written.values():
+        try:
+            os.remove(path)
+        except OSError:
+            pass
+    _written.clear()
+
+
+atexit.register(_remove_written)
 
 
 class LoadedPolicy:
@@ -70,12 +87,18 @@ def load_policy(source: str | os.PathLike[str]) -> LoadedPolicy:
 def policy_file(source: str | os.PathLike[str]) -> str:
     """A path to the file `source` names: the path itself, or for `builtin:NAME` the
     shipped policy's bytes written to a temporary file (for readers that want a file,
-    such as the trainer's fine-tuning)."""
+    such as the trainer's fine-tuning), once a name for the process and removed when it
+    exits."""
     text = os.fspath(source)
     if not text.startswith(BUILTIN):
         return text
-    data = builtin_policy(text[len(BUILTIN) :])
+    name = text[len(BUILTIN) :]
+    path = _written.get(name)
+    if path is not None and os.path.exists(path):
+        return path
+    data = builtin_policy(name)
     fd, path = tempfile.mkstemp(prefix="aeolus-", suffix=".safetensors")
     with os.fdopen(fd, "wb") as f:
         f.write(data)
+    _written[name] = path
     return path

@@ -19,7 +19,7 @@ pub mod report;
 pub mod run;
 pub mod suite;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -71,7 +71,7 @@ pub const SBMPC_STAND_ON_RANGE: f64 = 80.0;
 /// suite's own-ship speed: `autopilot` (no collision avoidance), `velocity_obstacle` or
 /// `sbmpc` (on the radar; `velocity_obstacle:truth`, `sbmpc:truth` on ground truth), or
 /// `sbmpc_stand_on` (SB-MPC that stands on for its stand-on targets until they are
-/// [`SBMPC_STAND_ON_RANGE`] off), or `policy:PATH` (a file or `builtin:NAME`; held to the suite's own-ship speed, as the
+/// [`SBMPC_STAND_ON_RANGE`] off), or `policy:PATH` (a file, from the working folder, or `builtin:NAME`; held to the suite's own-ship speed, as the
 /// cases' meeting times assume it).
 pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, SimError> {
     let (speed, radius) = (suite.own_speed, WAYPOINT_RADIUS);
@@ -108,7 +108,7 @@ pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, S
             },
         }),
         ("policy", Some(path)) if !path.is_empty() => Some(ControllerSpec::Policy {
-            path: path.into(),
+            path: caller_path(path)?,
             radius,
             speed: Some(speed),
         }),
@@ -122,6 +122,18 @@ pub fn own_controller(name: &str, suite: &SuiteSpec) -> Result<ControllerSpec, S
             ),
         )
     })
+}
+
+/// A policy file the caller names (a command line's `--own policy:PATH`, Python's
+/// `evaluate`) is a path from the caller's working folder, as any path it gives, and is
+/// made absolute here: the files of a scenario and of a suite are read from the folder
+/// of their file instead (the `base` of [`evaluate`]). `builtin:NAME` stays as it is.
+fn caller_path(path: &str) -> Result<PathBuf, SimError> {
+    let p = Path::new(path);
+    if path.starts_with(crate::policy::BUILTIN_PREFIX) || p.is_absolute() {
+        return Ok(p.to_path_buf());
+    }
+    std::path::absolute(p).map_err(|e| SimError::invalid("own", format!("`{path}`: {e}")))
 }
 
 /// Runs every case of `suite` `options.repeat` times in parallel (files relative to

@@ -122,6 +122,14 @@ def rllib_config(
         error = ConfigError(f"expert_coef = {ppo.expert_coef}: only `python -m aeolus.train` has the expert; allowed 0")
         error.key = "expert_coef"
         raise error
+    if ppo.benchmark is not None:
+        # The benchmark runs between updates on the trainer's own network, which the
+        # RLlib trainer's loop does not expose.
+        from .._aeolus import ConfigError
+
+        error = ConfigError(f"benchmark = {ppo.benchmark!r}: only `python -m aeolus.train` runs it; allowed None")
+        error.key = "benchmark"
+        raise error
     if ppo.policy_coef != 1.0:
         from .._aeolus import ConfigError
 

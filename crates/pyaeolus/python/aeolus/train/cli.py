@@ -70,6 +70,13 @@ def parser(
         help="start from this policy (fine-tuning): a checkpoint.pt, a policy.safetensors or a "
         "built-in name (builtin:colav); its network replaces --hidden",
     )
+    p.add_argument(
+        "--benchmark",
+        default=d.benchmark,
+        help="a COLREG suite (paper, imazu or a suite file) run every --benchmark-every updates: "
+        "its tallies logged, the best policy kept as OUT/best.safetensors",
+    )
+    p.add_argument("--benchmark-every", type=int, default=d.benchmark_every, help="updates between benchmark runs")
     p.add_argument("--checkpoint-every", type=int, default=d.checkpoint_every, help="updates between checkpoints")
     p.add_argument(
         "--checkpoint-minutes", type=float, default=d.checkpoint_minutes, help="wall-clock minutes between checkpoints"
@@ -134,6 +141,8 @@ def ppo_config(a: argparse.Namespace, given: dict[str, Any], not_ppo: set[str] =
         checkpoint_minutes=a.checkpoint_minutes,
         threads=a.threads,
         collect_threads=a.collect_threads or None,
+        benchmark=a.benchmark,
+        benchmark_every=a.benchmark_every,
     )
     # Defaults, then the file's [ppo] table, then the options given.
     explicit = {_FIELDS.get(k, k): v for k, v in given.items() if k not in not_ppo}

@@ -119,6 +119,20 @@ class PPOConfig:
     Recorded in the exported file (`squash`), which the native controller follows. Why:
     see `bound_coef`; tanh keeps the mean where samples differ without a loss term of
     its own."""
+    benchmark: str | None = None
+    """A COLREG suite to judge the policy on while it trains: `paper`, `imazu` or a suite
+    file (`aeolus suite random`; a path from the working directory). Every
+    `benchmark_every` updates and at the end, the policy's mean action runs the suite
+    natively, its tallies (success, collisions, COLREG passed and score, separation) go
+    to TensorBoard (`Benchmark/...`) and the history, and the best so far (most
+    successes, then the highest mean score) is kept as `best.safetensors` with
+    `best.json` in the run's folder (`aeolus.train.benchmark`). None: off. Why: the
+    training return is not the benchmark's verdict (a stage that raised the one lowered
+    the other). Select on a suite you do not report, or the selection flatters it."""
+    benchmark_every: int = 10
+    """Updates between benchmark runs (with `benchmark`)."""
+    benchmark_repeat: int = 1
+    """Runs of every case of the benchmark suite, each on another sea (with `benchmark`)."""
     checkpoint_every: int = 10
     """Updates between checkpoints (and policy exports)."""
     checkpoint_minutes: float = 5.0

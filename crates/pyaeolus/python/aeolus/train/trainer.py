@@ -17,6 +17,7 @@ import torch
 
 from ..config import steering
 from ..vector import VecEnv
+from .benchmark import best_so_far, run_benchmark
 from .export import export_policy, load_policy
 from .interrupt import DeferredInterrupt
 from .losses import gae, imitation_loss, ppo_losses
@@ -193,6 +194,23 @@ def steers_by_course(scene_config: dict[str, Any]) -> bool:
 TRAFFIC_HELMS = ("waypoint", "sbmpc")
 
 
+def check_benchmark(config: PPOConfig) -> None:
+    """A benchmark's cadence and repeats are whole and positive, and its suite is one the
+    benchmark knows (checked by loading it: a bad file is named before training)."""
+    if config.benchmark is None:
+        return
+    for key in ("benchmark_every", "benchmark_repeat"):
+        value = getattr(config, key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            _config_error(key, f"`{key}` = {value!r}: allowed a whole number of at least 1")
+    from .._aeolus import Encounter
+
+    try:
+        Encounter(str(config.benchmark), "{}")
+    except Exception as e:
+        _config_error("benchmark", f"`benchmark` = {config.benchmark!r}: {e}")
+
+
 def check_traffic_helm(config: PPOConfig) -> None:
     """A `traffic_helm` not in `TRAFFIC_HELMS`, or an `sbmpc` traffic speed outside
     (0, 50] m/s, is a `ConfigError` naming it."""
@@ -367,6 +385,9 @@ def _write_tensorboard(writer, record: dict[str, Any]) -> None:
     for k, v in record.items():
         if k.startswith("reward/"):
             writer.add_scalar(f"Reward/{k[7:]}", v, steps_done)
+    for k, v in record.items():
+        if k.startswith("benchmark/"):
+            writer.add_scalar(f"Benchmark/{k[10:]}", v, steps_done)
     writer.add_scalar("Throughput/steps_per_s", record["steps_per_s"], steps_done)
     if "imitation_loss" in record:
         writer.add_scalar("Expert/share", record["expert_share"], steps_done)
@@ -457,6 +478,26 @@ def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
     return model, rms
 
 
+def _judge(
+    config: PPOConfig, model, rms, scene: str, out: str | None, update: int, steps: int, best
+) -> tuple[dict[str, float], dict[str, Any] | None]:
+    """The benchmark of the policy as it stands (`config.benchmark`), as `benchmark/KEY`
+    entries of a record with its wall time, and the best record so far."""
+    b0 = time.perf_counter()
+    tallies, best = run_benchmark(
+        lambda path: export_policy(model, rms, path, scene=scene, ppo=json.dumps(dataclasses.asdict(config))),
+        str(config.benchmark),
+        config.benchmark_repeat,
+        out,
+        update,
+        steps,
+        best,
+    )
+    judged = {f"benchmark/{k}": v for k, v in tallies.items()}
+    judged["benchmark/wall_s"] = time.perf_counter() - b0
+    return judged, best
+
+
 def _save(
     out: str, model, optimiser, rms, steps_done: int, update: int, config: PPOConfig, scene: str | None = None
 ) -> None:
@@ -490,12 +531,14 @@ def train(
     log: Any = None,
 ) -> dict[str, Any]:
     """Trains a policy on `env`; writes TensorBoard logs, checkpoints and
-    `policy.safetensors` under `out` when given. Returns the final model, normalisation and
-    a history of per-update statistics."""
+    `policy.safetensors` under `out` when given. Returns the final model, normalisation, a
+    history of per-update statistics and, with `config.benchmark`, the benchmark of the
+    policy it started from (`benchmark_start`; None on `--resume`)."""
     torch.manual_seed(config.seed)
     bound_weights(config.bound_coef)
     expert_weights(config)
     check_traffic_helm(config)
+    check_benchmark(config)
     if config.threads:
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()
@@ -522,6 +565,15 @@ def train(
     obs, _ = env.reset(seed=config.seed + update)
     episodes = _Episodes(n, env.scene.max_steps, env.scene.decision_period)
     history: list[dict[str, Any]] = []
+    best = best_so_far(out)
+    start: dict[str, float] | None = None
+    if config.benchmark is not None and steps_done == 0:
+        # The policy a run starts from is judged first, so that a stage that only makes
+        # it worse keeps where it began.
+        start, best = _judge(config, model, rms, scene, out, 0, 0, best)
+        if writer is not None:
+            for k, v in start.items():
+                writer.add_scalar(f"Benchmark/{k[len('benchmark/'):]}", v, 0)
     bar = _progress(config.total_steps, steps_done)
     t0 = last_save = time.perf_counter()
     interrupted = False
@@ -543,6 +595,11 @@ def train(
                 steps_done += total
                 update += 1
                 record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
+                if config.benchmark is not None and (
+                    update % config.benchmark_every == 0 or steps_done >= config.total_steps
+                ):
+                    judged, best = _judge(config, model, rms, scene, out, update, steps_done, best)
+                    record.update(judged)
                 t0 = time.perf_counter()
                 history.append(record)
                 if writer is not None:
@@ -550,7 +607,10 @@ def train(
                 if log is not None:
                     log(record)
                 if bar is not None:
-                    bar.set_postfix(ret=f"{record['mean_return']:.2f}", succ=f"{record['success_rate']:.2f}")
+                    postfix = {"ret": f"{record['mean_return']:.2f}", "succ": f"{record['success_rate']:.2f}"}
+                    if best is not None:
+                        postfix["best"] = f"{best['tallies']['success_rate']:.2f}"
+                    bar.set_postfix(postfix)
                 due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
                 if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
                     _save(out, model, optimiser, rms, steps_done, update, config, scene)
@@ -567,4 +627,4 @@ def train(
             bar.close()
         if writer is not None:
             writer.close()
-    return {"model": model, "rms": rms, "history": history, "interrupted": interrupted}
+    return {"model": model, "rms": rms, "history": history, "interrupted": interrupted, "benchmark_start": start}
