@@ -709,6 +709,14 @@ def test_a_benchmark_judges_the_policy_as_it_trains_and_keeps_the_best(tmp_path)
                         "--out", str(tmp_path / "cli")]) == 0
     kept = json.loads((tmp_path / "cli" / "best.json").read_text())
     assert kept["suite"] == str(suite) and kept["update"] in (0, 1, 2)
+    # A run resumed goes on comparing with its kept policy; a new run in the folder starts
+    # afresh and judges its own start first.
+    (tmp_path / "cli" / "best.json").write_text(json.dumps({**kept, "tallies": {**kept["tallies"], "success_rate": 2.0}}))
+    more = ["--total-steps", "384", "--benchmark", str(suite), "--out", str(tmp_path / "cli")]
+    assert main(args[:-2] + more + ["--resume"]) == 0
+    assert json.loads((tmp_path / "cli" / "best.json").read_text())["tallies"]["success_rate"] == 2.0
+    assert main(args + ["--hidden", "16", "8", "--benchmark", str(suite), "--out", str(tmp_path / "cli")]) == 0
+    assert json.loads((tmp_path / "cli" / "best.json").read_text())["tallies"]["success_rate"] <= 1.0
 
 
 def test_the_benchmark_keeps_the_most_successful_policy_then_the_best_scored(tmp_path, monkeypatch):

@@ -565,7 +565,9 @@ def train(
     obs, _ = env.reset(seed=config.seed + update)
     episodes = _Episodes(n, env.scene.max_steps, env.scene.decision_period)
     history: list[dict[str, Any]] = []
-    best = best_so_far(out)
+    # A run that goes on compares with its own kept policy; a new run in the same folder
+    # starts afresh (and overwrites it at its first benchmark).
+    best = best_so_far(out) if resume else None
     start: dict[str, float] | None = None
     if config.benchmark is not None and steps_done == 0:
         # The policy a run starts from is judged first, so that a stage that only makes
