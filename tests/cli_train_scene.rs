@@ -89,4 +89,33 @@ fn a_bad_configuration_names_the_key() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("arenas") && err.contains("bad.toml"), "{err}");
+    // A recipe's `[ppo]` table is the trainer's: left out, and the scene's keys still
+    // checked.
+    std::fs::write(&config, "grid = 1\nagents_per_area = 1\n[ppo]\nseed = 3\n").unwrap();
+    let steps = ["--steps", "2", "--quiet", "--threads", "1"];
+    let ok = aeolus(
+        &[
+            &["train-scene", "--config", config.to_str().unwrap()],
+            &steps[..],
+        ]
+        .concat(),
+    );
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&ok.stdout).unwrap();
+    assert_eq!(v["agents"], 1, "{v}");
+    std::fs::write(&config, "grid = 1\narenas = 3\n[ppo]\nseed = 3\n").unwrap();
+    let bad = aeolus(
+        &[
+            &["train-scene", "--config", config.to_str().unwrap()],
+            &steps[..],
+        ]
+        .concat(),
+    );
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("arenas") && err.contains("bad.toml"), "{err}");
 }

@@ -60,10 +60,25 @@ pub struct TrainSceneArgs {
     pub no_ocean_patch: bool,
 }
 
+/// A training-scene file: the keys of `TrainingSpec`, and optionally a `[ppo]` table, the
+/// trainer's hyperparameters (`python -m aeolus.train`; every shipped recipe has one),
+/// which the scene does not read and which is left out here as the trainer leaves it out.
 fn load(config: Option<&Path>) -> CliResult<TrainingSpec> {
-    Ok(match config {
-        None => TrainingSpec::default(),
-        Some(p) => aeolus_sim::scenario_file::load_toml(p)?,
+    use aeolus_sim::scenario_file::load_toml;
+    let Some(p) = config else {
+        return Ok(TrainingSpec::default());
+    };
+    let mut table: toml::Table = load_toml(p)?;
+    if table.remove("ppo").is_none() {
+        // Read as the scene itself, so that an error names its line.
+        return Ok(load_toml(p)?);
+    }
+    toml::Value::Table(table).try_into().map_err(|source| {
+        aeolus_sim::SimError::Parse {
+            origin: p.display().to_string(),
+            source: Box::new(source),
+        }
+        .into()
     })
 }
 
