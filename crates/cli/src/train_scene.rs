@@ -64,18 +64,19 @@ pub struct TrainSceneArgs {
 /// trainer's hyperparameters (`python -m aeolus.train`; every shipped recipe has one),
 /// which the scene does not read and which is left out here as the trainer leaves it out.
 fn load(config: Option<&Path>) -> CliResult<TrainingSpec> {
-    use aeolus_sim::scenario_file::load_toml;
+    use aeolus_sim::scenario_file::{parse_toml, read_config};
     let Some(p) = config else {
         return Ok(TrainingSpec::default());
     };
-    let mut table: toml::Table = load_toml(p)?;
+    let (text, origin) = (read_config(p)?, p.display().to_string());
+    let mut table: toml::Table = parse_toml(&text, &origin)?;
     if table.remove("ppo").is_none() {
-        // Read as the scene itself, so that an error names its line.
-        return Ok(load_toml(p)?);
+        // Parsed as the scene itself, so that an error names its line.
+        return Ok(parse_toml(&text, &origin)?);
     }
     toml::Value::Table(table).try_into().map_err(|source| {
         aeolus_sim::SimError::Parse {
-            origin: p.display().to_string(),
+            origin,
             source: Box::new(source),
         }
         .into()

@@ -54,6 +54,12 @@ pub const MAX_CONFIG_BYTES: u64 = 16 << 20;
 /// Reads and parses a TOML configuration file (a scenario, a training scene), refusing one
 /// longer than [`MAX_CONFIG_BYTES`] or not UTF-8.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, SimError> {
+    parse_toml(&read_config(path)?, &path.display().to_string())
+}
+
+/// The text of a configuration file, refusing one longer than [`MAX_CONFIG_BYTES`] or
+/// not UTF-8 (for a reader that parses it more than one way).
+pub fn read_config(path: &Path) -> Result<String, SimError> {
     let read = |source| SimError::Read {
         path: path.to_path_buf(),
         source,
@@ -68,5 +74,5 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, SimError> {
             ),
         ))
     })?;
-    parse_toml(&text, &path.display().to_string())
+    Ok(text)
 }

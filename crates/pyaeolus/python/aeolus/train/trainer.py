@@ -373,6 +373,18 @@ def _record(update: int, steps_done: int, total: int, elapsed: float, buf: _Roll
     }
 
 
+#: Record keys by prefix, and the TensorBoard section each prefix is written under.
+_SECTIONS = {"reward/": "Reward/", "benchmark/": "Benchmark/"}
+
+
+def _write_sections(writer, record: dict[str, Any], step: int) -> None:
+    """The record's `reward/…` and `benchmark/…` entries, each under its section."""
+    for k, v in record.items():
+        for prefix, section in _SECTIONS.items():
+            if k.startswith(prefix):
+                writer.add_scalar(section + k[len(prefix) :], v, step)
+
+
 def _write_tensorboard(writer, record: dict[str, Any]) -> None:
     steps_done = record["steps"]
     if record["episodes"]:
@@ -382,12 +394,7 @@ def _write_tensorboard(writer, record: dict[str, Any]) -> None:
     for k in ("policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "imitation_loss"):
         if k in record:
             writer.add_scalar(f"Losses/{k}", record[k], steps_done)
-    for k, v in record.items():
-        if k.startswith("reward/"):
-            writer.add_scalar(f"Reward/{k[7:]}", v, steps_done)
-    for k, v in record.items():
-        if k.startswith("benchmark/"):
-            writer.add_scalar(f"Benchmark/{k[10:]}", v, steps_done)
+    _write_sections(writer, record, steps_done)
     writer.add_scalar("Throughput/steps_per_s", record["steps_per_s"], steps_done)
     if "imitation_loss" in record:
         writer.add_scalar("Expert/share", record["expert_share"], steps_done)
@@ -574,8 +581,7 @@ def train(
         # it worse keeps where it began.
         start, best = _judge(config, model, rms, scene, out, 0, 0, best)
         if writer is not None:
-            for k, v in start.items():
-                writer.add_scalar(f"Benchmark/{k[len('benchmark/'):]}", v, 0)
+            _write_sections(writer, start, 0)
     bar = _progress(config.total_steps, steps_done)
     t0 = last_save = time.perf_counter()
     interrupted = False
