@@ -28,7 +28,8 @@ pub struct RandomArgs {
     /// Most targets of a case (each has 1 to this many).
     #[arg(long, default_value_t = 3)]
     pub max_targets: usize,
-    /// An island beside each route.
+    /// An island beside each route, clear of every target's track by 30 m; the encounters are
+    /// those of the same seed without.
     #[arg(long)]
     pub islands: bool,
     /// Output folder.

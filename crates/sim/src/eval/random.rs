@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use super::suite::{CaseSpec, SuiteSpec, TargetSpec};
 use crate::error::SimError;
 use crate::terrain::IslandSpec;
-use crate::world::{ControllerSpec, WorldModel};
+use crate::world::{ControllerSpec, PilotModel, WorldModel};
 
 /// What to generate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,7 +23,8 @@ pub struct RandomSuite {
     pub seed: u64,
     /// Most targets a case has (each case has 1 to this many). Default 3.
     pub max_targets: usize,
-    /// Whether each case gets an island beside the route. Default false.
+    /// Whether each case gets an island beside the route (the cases are otherwise those
+    /// of the same seed without). Default false.
     pub islands: bool,
 }
 
@@ -123,7 +124,12 @@ pub fn random_suite(options: &RandomSuite) -> Result<SuiteSpec, SimError> {
             continue;
         }
         if options.islands {
-            case.islands = place_island(&suite, &case, &mut rng);
+            // The island from a stream of its own, so that a suite among islands has the
+            // same encounters as the one without (`--islands` adds an island to each case
+            // and changes nothing else).
+            let mut island_rng = ChaCha8Rng::seed_from_u64(options.seed);
+            island_rng.set_stream(k as u64 + 1);
+            case.islands = place_island(&suite, &case, &mut island_rng);
         }
         suite.cases.push(case);
     }
@@ -176,11 +182,17 @@ fn draw_target(
     None
 }
 
+/// Half-width of the band along each target's track that must be open water, m: the
+/// benchmark's safe distance (`aeolus_colreg::ScoreParams::safe_distance`, 30 m), so that
+/// the own ship can keep that distance from a target without going aground.
+pub const TRACK_CLEARANCE: f64 = 30.0;
+
 /// An island of 300 m beside the route, 200-320 m to one side of it, where every start
-/// and the waypoint are in open water; none if no place is found in a few tries.
+/// and the waypoint are in open water and every target's track keeps clear of land (see
+/// [`tracks_clear_of_land`]); none if no place is found in `ISLAND_TRIES` tries.
 fn place_island(suite: &SuiteSpec, case: &CaseSpec, rng: &mut ChaCha8Rng) -> Vec<IslandSpec> {
     let layout = suite.layout(case);
-    for _ in 0..20 {
+    for _ in 0..ISLAND_TRIES {
         let side = if rng.random::<bool>() { 1.0 } else { -1.0 };
         let island = IslandSpec {
             centre: [
@@ -195,9 +207,44 @@ fn place_island(suite: &SuiteSpec, case: &CaseSpec, rng: &mut ChaCha8Rng) -> Vec
         let mut trial = case.clone();
         trial.islands = vec![island];
         let spec = suite.scenario(&trial, ControllerSpec::External);
-        if WorldModel::compile(&spec, std::path::Path::new(".")).is_ok() {
+        if let Ok(model) = WorldModel::compile(&spec, std::path::Path::new("."))
+            && tracks_clear_of_land(&model)
+        {
             return vec![island];
         }
     }
     Vec::new()
+}
+
+/// Places tried for a case's island before it is left without one.
+const ISLAND_TRIES: usize = 100;
+
+/// Whether the track of every constant-velocity vessel of `model` (its start heading and
+/// speed, for the scenario's whole duration) keeps [`TRACK_CLEARANCE`] from land: water
+/// deeper than 1 m (the depth a start needs) across the band, sampled every 5 m.
+///
+/// Why: such a target is a kinematic body (it holds course and speed whatever it meets),
+/// so a track over an island would carry it through the land, and push an own ship near
+/// the shore into it: a situation no vessel can be in, and one that charged the own ship
+/// with terrain contacts it could not avoid.
+pub fn tracks_clear_of_land(model: &WorldModel) -> bool {
+    const STEP: f64 = 5.0;
+    let duration = model.spec.duration;
+    model.vessels.iter().all(|v| {
+        let PilotModel::ConstantVelocity { speed } = v.pilot else {
+            return true;
+        };
+        let start = DVec2::new(v.start.x, v.start.y);
+        let along = DVec2::from_angle(v.start.heading_deg.to_radians());
+        let across = along.perp();
+        let length = speed * duration;
+        let lateral = (TRACK_CLEARANCE / STEP).round() as i32;
+        (0..=(length / STEP).ceil() as usize).all(|i| {
+            let on = start + along * (i as f64 * STEP).min(length);
+            (-lateral..=lateral).all(|j| {
+                let p = on + across * (f64::from(j) * STEP);
+                model.ground(p.x, p.y) < -1.0
+            })
+        })
+    })
 }
