@@ -242,6 +242,36 @@ def test_collection_runs_on_one_torch_thread_and_updates_on_the_configured_ones(
         torch.set_num_threads(before)
 
 
+def test_each_update_records_where_its_wall_time_went():
+    # The scene's step made 20 ms slower by a known sleep: the simulator's share holds it,
+    # and the three parts add up to no more than the update's wall time.
+    import time
+
+    from aeolus.train.trainer import PPOConfig, train
+
+    env = aeolus.VecEnv(grid=1, agents_per_area=2, islands=False, sea={"calm": {}})
+    step = env.step
+
+    def slow_step(actions):
+        time.sleep(0.02)
+        return step(actions)
+
+    env.step = slow_step
+    config = PPOConfig(total_steps=128, hidden=[8], buffer_size=64, batch_size=32, epochs=2)
+    history = train(env, config)["history"]
+    assert len(history) == 2
+    done = 0
+    for record in history:
+        # 64 decisions of the two agents: 32 steps of the scene.
+        assert record["steps"] - done == 64
+        done = record["steps"]
+        assert record["time/env_s"] >= 0.02 * 32
+        assert record["time/act_s"] > 0.0 and record["time/update_s"] > 0.0
+        wall = 64 / record["steps_per_s"]
+        parts = record["time/env_s"] + record["time/act_s"] + record["time/update_s"]
+        assert parts <= wall * 1.0001
+
+
 def test_init_fine_tunes_from_a_checkpoint_or_an_exported_policy(tmp_path):
     """`--init` starts from another run's network (its hidden sizes win over --hidden) and
     normalisation; the exported file records the scene and hyperparameters it came from."""
@@ -640,12 +670,12 @@ def test_an_update_in_which_no_episode_ended_records_its_rates_as_nan_not_zero()
     from aeolus.train.trainer import _record, _Rollout
 
     empty = _Rollout.empty(4, 2, 3)
-    record = _record(1, 8, 8, 1.0, empty, {})
+    record = _record(1, 8, 8, 1.0, empty, {}, 0.0)
     assert record["episodes"] == 0
     assert np.isnan(record["success_rate"]) and np.isnan(record["mean_return"])
     ended = _Rollout.empty(4, 2, 3)
     ended.returns, ended.length_ratios, ended.reached = [1.0, 3.0, 2.0, 0.0], [0.5] * 4, 1
-    record = _record(1, 8, 8, 1.0, ended, {})
+    record = _record(1, 8, 8, 1.0, ended, {}, 0.0)
     assert record["success_rate"] == 0.25 and record["mean_return"] == 1.5
 
 

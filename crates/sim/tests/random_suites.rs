@@ -135,3 +135,17 @@ fn no_target_track_runs_over_land_and_one_that_does_touches_it() {
     assert!(!tracks_clear_of_land(&m));
     assert!(a_target_touches_terrain(&m));
 }
+
+#[test]
+fn the_shipped_validation_suites_are_the_generators_seed_2() {
+    // `assets/suites/validation.toml` and `validation_islands.toml`, the trainer's benchmark
+    // suites: `aeolus suite random --n 100 --seed 2`, without and with `--islands`.
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/suites");
+    for (file, islands) in [
+        ("validation.toml", false),
+        ("validation_islands.toml", true),
+    ] {
+        let shipped = SuiteSpec::load(assets.join(file).to_str().unwrap()).unwrap();
+        assert_eq!(shipped.cases, suite(100, 2, islands).cases, "{file}");
+    }
+}

@@ -67,6 +67,10 @@ class _Rollout:
     length_ratios: list[float] = field(default_factory=list)
     reached: int = 0
     term_sums: dict[str, float] = field(default_factory=dict)
+    env_s: float = 0.0
+    """Wall time inside `env.step` (the simulator), s."""
+    collect_s: float = 0.0
+    """Wall time of the whole collection (the simulator, the policy, the bookkeeping), s."""
 
     @classmethod
     def empty(cls, steps: int, n: int, obs_size: int) -> _Rollout:
@@ -237,6 +241,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
     actions = np.zeros((env.num_envs, 2))
     use_expert = any(expert_weights(config))
     learners = np.flatnonzero(learn)
+    c0 = time.perf_counter()
     for t in range(steps):
         if stop is not None:
             stop.check()
@@ -259,7 +264,9 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
             buf.expert_mask[t] = counts
         if traffic is not None:
             actions[traffic] = _traffic_step(env, obs, traffic, config, course)
+        e0 = time.perf_counter()
         next_obs, reward, term, trunc, info = env.step(actions)
+        buf.env_s += time.perf_counter() - e0
         reward, term, trunc = reward[learn], term[learn], trunc[learn]
         buf.obs[t], buf.act[t], buf.logp[t], buf.val[t] = x, act, logp.numpy(), value.numpy()
         buf.rew[t] = reward
@@ -277,6 +284,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
         obs = next_obs
         if bar is not None:
             bar.update(int(learn.sum()))
+    buf.collect_s = time.perf_counter() - c0
     return buf, obs
 
 
@@ -354,13 +362,21 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
     return stats
 
 
-def _record(update: int, steps_done: int, total: int, elapsed: float, buf: _Rollout, stats) -> dict[str, Any]:
-    """One update's statistics, as logged and returned in the history."""
+def _record(
+    update: int, steps_done: int, total: int, elapsed: float, buf: _Rollout, stats, update_s: float
+) -> dict[str, Any]:
+    """One update's statistics, as logged and returned in the history; `elapsed` is the
+    update's wall time (collection and optimisation) and `update_s` the optimisation's."""
     returns, ratios = buf.returns, buf.length_ratios
     return {
         "update": update,
         "steps": steps_done,
         "steps_per_s": total / max(elapsed, 1e-9),
+        # Where the update's wall time went: the simulator, the rest of the collection (the
+        # policy's sampling, the bookkeeping), and the optimisation (GAE and the epochs).
+        "time/env_s": buf.env_s,
+        "time/act_s": buf.collect_s - buf.env_s,
+        "time/update_s": update_s,
         "episodes": len(returns),
         "mean_return": float(np.mean(returns)) if returns else float("nan"),
         "mean_length_ratio": float(np.mean(ratios)) if ratios else float("nan"),
@@ -396,6 +412,9 @@ def _write_tensorboard(writer, record: dict[str, Any]) -> None:
             writer.add_scalar(f"Losses/{k}", record[k], steps_done)
     _write_sections(writer, record, steps_done)
     writer.add_scalar("Throughput/steps_per_s", record["steps_per_s"], steps_done)
+    spent = record["time/env_s"] + record["time/act_s"] + record["time/update_s"]
+    for k in ("env", "act", "update"):
+        writer.add_scalar(f"Throughput/{k}_share", record[f"time/{k}_s"] / max(spent, 1e-9), steps_done)
     if "imitation_loss" in record:
         writer.add_scalar("Expert/share", record["expert_share"], steps_done)
 
@@ -596,13 +615,15 @@ def train(
                 torch.set_num_threads(collect_threads)
                 buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic, stop, course)
                 torch.set_num_threads(update_threads)
+                u0 = time.perf_counter()
                 learners = obs if traffic is None else obs[~traffic]
                 val, adv, ret = _advantages(buf, model, rms, config, learners)
                 stats = _optimise(model, optimiser, buf, val, adv, ret, config, stop)
+                update_s = time.perf_counter() - u0
                 total = steps * n
                 steps_done += total
                 update += 1
-                record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats)
+                record = _record(update, steps_done, total, time.perf_counter() - t0, buf, stats, update_s)
                 if config.benchmark is not None and (
                     update % config.benchmark_every == 0 or steps_done >= config.total_steps
                 ):
