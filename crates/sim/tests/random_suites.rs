@@ -1,10 +1,10 @@
-//! The random suite generator (`aeolus suite random`): seeded, its targets of the types
-//! they are tallied as, and, among islands, the same encounters with an island beside the
-//! route that no target's track runs over.
+//! The random suite generator (`aeolus suite random`): seeded, every encounter type drawn,
+//! and, among islands, the same encounters with an island beside the route that no
+//! target's track runs over. (Its layouts are checked with the built-in suites'.)
 
 use std::path::Path;
 
-use aeolus_colreg::{Sample, Situation, classify};
+use aeolus_colreg::Situation;
 use aeolus_sim::eval::random::{RandomSuite, random_suite, tracks_clear_of_land};
 use aeolus_sim::eval::suite::{CaseSpec, SuiteSpec};
 use aeolus_sim::terrain::IslandSpec;
@@ -36,33 +36,15 @@ fn the_same_seed_draws_the_same_suite_and_another_seed_another() {
 }
 
 #[test]
-fn every_target_starts_in_the_situation_it_is_tallied_as() {
-    // The rules' sectors (aeolus_colreg::classify) of each target against the own ship at
-    // the layout's start, the own ship heading north at the suite's speed.
+fn every_case_has_one_to_three_targets_and_every_type_is_drawn() {
+    // That each target is in the situation it is tallied as, meets the own ship and starts
+    // 300-600 m off is checked with the built-in suites (suites_lay_out_their_encounters.rs).
     let s = suite(60, 3, false);
     let mut seen = std::collections::HashSet::new();
     for case in &s.cases {
-        let layout = s.layout(case);
-        let own = Sample {
-            t: 0.0,
-            position: layout.own_start,
-            velocity: DVec2::Y * s.own_speed,
-            heading: std::f64::consts::FRAC_PI_2,
-        };
         assert!((1..=3).contains(&case.targets.len()), "{}", case.name);
-        for (t, &(at, heading, speed)) in case.targets.iter().zip(&layout.targets) {
-            let them = Sample {
-                t: 0.0,
-                position: at,
-                velocity: DVec2::from_angle(heading) * speed,
-                heading,
-            };
-            let p = aeolus_colreg::ScoreParams::default();
-            assert_eq!(classify(&own, &them, &p), t.expect, "{}", case.name);
-            seen.insert(format!("{:?}", t.expect));
-        }
+        seen.extend(case.targets.iter().map(|t| format!("{:?}", t.expect)));
     }
-    // Every type is drawn in turn.
     for kind in [
         Situation::HeadOn,
         Situation::CrossingGiveWay,

@@ -1,4 +1,5 @@
-//! The built-in encounter suites: every target, with nobody acting, meets the own ship
+//! The built-in encounter suites and the random generator's: every target, with nobody
+//! acting, meets the own ship
 //! (DCPA ≈ 0) from 300-600 m away, and is in the situation the suite says; and the
 //! autopilot, which does not avoid anybody, collides in the paper's head-on case and its
 //! report says so.
@@ -6,15 +7,28 @@
 use std::path::Path;
 
 use aeolus_colreg::{Sample, ScoreParams, Situation, classify, cpa};
+use aeolus_sim::eval::random::{RandomSuite, random_suite};
 use aeolus_sim::eval::suite::{BUILTIN_SUITES, SuiteSpec};
 use aeolus_sim::eval::{EvalOptions, evaluate, own_controller};
 use glam::DVec2;
 
 #[test]
-fn every_built_in_case_meets_the_own_ship_in_the_expected_situation() {
+fn every_built_in_or_generated_case_meets_the_own_ship_in_the_expected_situation() {
     let p = ScoreParams::default();
-    for (name, _) in BUILTIN_SUITES {
-        let suite = SuiteSpec::load(name).unwrap();
+    let mut suites: Vec<SuiteSpec> = BUILTIN_SUITES
+        .iter()
+        .map(|(name, _)| SuiteSpec::load(name).unwrap())
+        .collect();
+    suites.push(
+        random_suite(&RandomSuite {
+            cases: 60,
+            seed: 3,
+            islands: true,
+            ..Default::default()
+        })
+        .unwrap(),
+    );
+    for suite in &suites {
         assert!(!suite.cases.is_empty());
         for case in &suite.cases {
             let layout = suite.layout(case);
@@ -50,7 +64,7 @@ fn every_built_in_case_meets_the_own_ship_in_the_expected_situation() {
                 );
             }
             // The scenario compiles: starts and waypoints in open water, no overlaps.
-            let spec = suite.scenario(case, own_controller("autopilot", &suite).unwrap());
+            let spec = suite.scenario(case, own_controller("autopilot", suite).unwrap());
             aeolus_sim::world::WorldModel::compile(&spec, Path::new("."))
                 .unwrap_or_else(|e| panic!("{}/{}: {e}", suite.name, case.name));
         }
