@@ -182,11 +182,6 @@ fn draw_target(
     None
 }
 
-/// Half-width of the band along each target's track that must be open water, m: the
-/// benchmark's safe distance (`aeolus_colreg::ScoreParams::safe_distance`, 30 m), so that
-/// the own ship can keep that distance from a target without going aground.
-pub const TRACK_CLEARANCE: f64 = 30.0;
-
 /// An island of 300 m beside the route, 200-320 m to one side of it, where every start
 /// and the waypoint are in open water and every target's track keeps clear of land (see
 /// [`tracks_clear_of_land`]); none if no place is found in `ISLAND_TRIES` tries.
@@ -220,8 +215,10 @@ fn place_island(suite: &SuiteSpec, case: &CaseSpec, rng: &mut ChaCha8Rng) -> Vec
 const ISLAND_TRIES: usize = 100;
 
 /// Whether the track of every constant-velocity vessel of `model` (its start heading and
-/// speed, for the scenario's whole duration) keeps [`TRACK_CLEARANCE`] from land: water
-/// deeper than 1 m (the depth a start needs) across the band, sampled every 5 m.
+/// speed, for the scenario's whole duration) keeps the benchmark's safe distance
+/// ([`ScoreParams::safe_distance`], 30 m) from land, so that the own ship can keep that
+/// distance from a target without going aground: water deeper than 1 m (the depth a start
+/// needs) across the band, sampled every 5 m.
 ///
 /// Why: such a target is a kinematic body (it holds course and speed whatever it meets),
 /// so a track over an island would carry it through the land, and push an own ship near
@@ -230,6 +227,7 @@ const ISLAND_TRIES: usize = 100;
 pub fn tracks_clear_of_land(model: &WorldModel) -> bool {
     const STEP: f64 = 5.0;
     let duration = model.spec.duration;
+    let lateral = (ScoreParams::default().safe_distance / STEP).round() as i32;
     model.vessels.iter().all(|v| {
         let PilotModel::ConstantVelocity { speed } = v.pilot else {
             return true;
@@ -238,7 +236,7 @@ pub fn tracks_clear_of_land(model: &WorldModel) -> bool {
         let along = DVec2::from_angle(v.start.heading_deg.to_radians());
         let across = along.perp();
         let length = speed * duration;
-        let lateral = (TRACK_CLEARANCE / STEP).round() as i32;
+
         (0..=(length / STEP).ceil() as usize).all(|i| {
             let on = start + along * (i as f64 * STEP).min(length);
             (-lateral..=lateral).all(|j| {
