@@ -105,6 +105,20 @@ def test_the_shipped_policy_loads_by_name_and_fine_tunes():
     with torch.no_grad():
         again = model.act(torch.from_numpy(rms.normalise(obs))).double().numpy()
     assert np.abs(again - actions).max() <= 1e-5
+    # It carries the critic of the run it was trained in (the seventh stage's checkpoint,
+    # committed), so that a fine-tuning starts from trained values, without a warm-up.
+    import os
+
+    from aeolus.train.trainer import critic_warmup
+
+    assert critic_warmup(PPOConfig(init="builtin:colav")) == 0
+    here = os.path.dirname(__file__)
+    run = os.path.join(here, "..", "..", "..", "assets", "training", "runs", "own_motion_stand_on", "checkpoint.pt")
+    trained, _ = initial_network(PPOConfig(init=run), obs.shape[1])
+    x = torch.from_numpy(rms.normalise(obs))
+    with torch.no_grad():
+        assert torch.equal(model.value(x), trained.value(x))
+        assert torch.equal(model.mean(x), trained.mean(x))
 
 
 def test_a_builtin_policy_is_written_once_and_removed_at_exit(tmp_path):

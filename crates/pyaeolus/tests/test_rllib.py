@@ -122,6 +122,9 @@ def test_bad_env_config_names_the_key():
     with pytest.raises(aeolus.ConfigError, match="benchmark") as e:
         ar.rllib_config(PPOConfig(benchmark="imazu"), tiny_env_config())
     assert e.value.key == "benchmark"
+    with pytest.raises(aeolus.ConfigError, match="critic_warmup") as e:
+        ar.rllib_config(PPOConfig(critic_warmup=2), tiny_env_config())
+    assert e.value.key == "critic_warmup"
 
 
 def test_combine_is_the_statistics_of_the_union():

@@ -272,6 +272,56 @@ def test_each_update_records_where_its_wall_time_went():
         assert parts <= wall * 1.0001
 
 
+def test_an_exported_critic_is_loaded_and_a_file_without_one_warms_the_critic_up_first(tmp_path):
+    from safetensors import safe_open
+    from safetensors.torch import load_file, save_file
+
+    from aeolus.train import load_policy as load_torch
+    from aeolus.train.export import LEGACY_OBS_COUNT, has_critic
+    from aeolus.train.trainer import PPOConfig, critic_warmup, train
+
+    def env():
+        return aeolus.VecEnv(grid=1, agents_per_area=2, islands=False, sea={"calm": {}})
+
+    small = dict(hidden=[16], buffer_size=128, batch_size=64, epochs=2)
+    first = train(env(), PPOConfig(total_steps=256, **small), out=str(tmp_path / "a"))
+    exported = tmp_path / "a" / "policy.safetensors"
+    model, rms = load_torch(exported)
+    x = torch.randn(7, len(rms.mean))
+    with torch.no_grad():
+        assert torch.equal(model.value(x), first["model"].value(x)), "the file holds the critic"
+    # And the normalisation's count, so that a fine-tuning goes on from its statistics
+    # rather than replacing them with its first batch's.
+    assert rms.count == first["rms"].count == 256 + 1e-4
+    # A file as exported before critics and counts were: the actor alone.
+    old = tmp_path / "old.safetensors"
+    with safe_open(str(exported), framework="pt") as f:
+        meta = {k: v for k, v in f.metadata().items() if k not in ("critic_layers", "obs_count")}
+    save_file({k: v for k, v in load_file(str(exported)).items() if not k.startswith("critic.")}, str(old), meta)
+    assert has_critic(exported) and not has_critic(old)
+    assert load_torch(old)[1].count == LEGACY_OBS_COUNT
+    assert critic_warmup(PPOConfig(init=str(old))) == 10
+    assert critic_warmup(PPOConfig(init=str(exported))) == 0
+    assert critic_warmup(PPOConfig(init=str(tmp_path / "a" / "checkpoint.pt"))) == 0
+    assert critic_warmup(PPOConfig()) == 0 and critic_warmup(PPOConfig(init=str(old), critic_warmup=3)) == 3
+    for bad in (-1, 1.5, True):
+        with pytest.raises(aeolus.ConfigError, match="critic_warmup") as e:
+            critic_warmup(PPOConfig(critic_warmup=bad))
+        assert e.value.key == "critic_warmup"
+    # Two updates of warm-up from the old file: the actor and its spread as loaded, the
+    # critic moved; a third update moves the actor too.
+    loaded, _ = load_torch(old)
+    actor = [p.detach().clone() for p in loaded.actor.parameters()] + [loaded.log_std.detach().clone()]
+    critic = [p.detach().clone() for p in loaded.critic.parameters()]
+    for total, warmed in ((256, [1.0, 1.0]), (384, [1.0, 1.0, 0.0])):
+        run = train(env(), PPOConfig(total_steps=total, init=str(old), critic_warmup=2, **small))
+        assert [r["critic_only"] for r in run["history"]] == warmed
+        after = list(run["model"].actor.parameters()) + [run["model"].log_std]
+        held = all(torch.equal(a, b) for a, b in zip(actor, after))
+        assert held == (total == 256)
+        assert not all(torch.equal(a, b) for a, b in zip(critic, run["model"].critic.parameters()))
+
+
 def test_init_fine_tunes_from_a_checkpoint_or_an_exported_policy(tmp_path):
     """`--init` starts from another run's network (its hidden sizes win over --hidden) and
     normalisation; the exported file records the scene and hyperparameters it came from."""

@@ -19,7 +19,7 @@ from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 from ..train.export import export_policy
 from ..train.model import ActorCritic, RunningMeanStd
 from ..train.ppo_config import PPOConfig
-from ..train.trainer import expert_weights
+from ..train.trainer import critic_warmup, expert_weights
 from .callbacks import AeolusCallbacks
 from .env import ENCOUNTER_ENV, SCENE_ENV, AeolusMultiAgentEnv
 from .learner import AeolusPPOLearner
@@ -129,6 +129,17 @@ def rllib_config(
 
         error = ConfigError(f"benchmark = {ppo.benchmark!r}: only `python -m aeolus.train` runs it; allowed None")
         error.key = "benchmark"
+        raise error
+    if critic_warmup(ppo) > 0:
+        # The warm-up steps the trainer's own optimiser on the value loss alone, which
+        # RLlib's learner does not.
+        from .._aeolus import ConfigError
+
+        error = ConfigError(
+            f"critic_warmup = {ppo.critic_warmup!r} (init {ppo.init!r} brings no critic): only `python -m aeolus.train` "
+            "warms the critic up; allowed 0 (fine-tune with an untrained critic) or an init with a critic"
+        )
+        error.key = "critic_warmup"
         raise error
     if ppo.policy_coef != 1.0:
         from .._aeolus import ConfigError

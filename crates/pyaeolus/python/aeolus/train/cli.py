@@ -76,6 +76,12 @@ def parser(
         help="a COLREG suite (paper, imazu or a suite file) run every --benchmark-every updates: "
         "its tallies logged, the best policy kept as OUT/best.safetensors",
     )
+    p.add_argument(
+        "--critic-warmup",
+        type=int,
+        default=d.critic_warmup,
+        help="updates in which only the critic learns, first (None: 10 where --init brings no critic, else 0)",
+    )
     p.add_argument("--benchmark-every", type=int, default=d.benchmark_every, help="updates between benchmark runs")
     p.add_argument("--checkpoint-every", type=int, default=d.checkpoint_every, help="updates between checkpoints")
     p.add_argument(
@@ -143,6 +149,7 @@ def ppo_config(a: argparse.Namespace, given: dict[str, Any], not_ppo: set[str] =
         collect_threads=a.collect_threads or None,
         benchmark=a.benchmark,
         benchmark_every=a.benchmark_every,
+        critic_warmup=a.critic_warmup,
     )
     # Defaults, then the file's [ppo] table, then the options given.
     explicit = {_FIELDS.get(k, k): v for k, v in given.items() if k not in not_ppo}

@@ -92,10 +92,18 @@ class PPOConfig:
     loss: where land or a wall is this near, the baseline's advice is no guide."""
     init: str | None = None
     """Start from this policy (fine-tuning): a trainer's `checkpoint.pt` (actor, critic,
-    log-std and normalisation), an exported `policy.safetensors` (actor, log-std and
-    normalisation; the critic starts afresh) or a built-in name (`builtin:colav`). The
+    log-std and normalisation), an exported `policy.safetensors` (the same, the critic and
+    the normalisation's count only where the file holds them: see `critic_warmup` and
+    `aeolus.train.export.LEGACY_OBS_COUNT`) or a built-in name (`builtin:colav`). The
     optimiser, counts and logs start afresh; its hidden sizes replace `hidden`. A path
     is relative to the working directory. None: a fresh network."""
+    critic_warmup: int | None = None
+    """Updates at the start of a run (not on `--resume`) in which only the critic learns,
+    the actor and its log-std held as they are. None: 10 where `init` brings no trained
+    critic (an exported file written without one), else 0. Why: PPO on a loaded actor
+    with an untrained critic follows advantages that are noise, and undoes the policy in
+    its first updates; ten updates of 16,384 decisions fit the critic to the loaded
+    policy's returns first."""
     init_log_std: float | None = None
     """Set the policy's log standard deviation, every action, to this at the start of a
     run (after `init` is loaded; not on `--resume`). None: as loaded, or −0.5 in a fresh

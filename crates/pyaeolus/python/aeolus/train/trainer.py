@@ -18,7 +18,7 @@ import torch
 from ..config import steering
 from ..vector import VecEnv
 from .benchmark import best_so_far, run_benchmark
-from .export import export_policy, load_policy
+from .export import export_policy, has_critic, load_policy
 from .interrupt import DeferredInterrupt
 from .losses import gae, imitation_loss, ppo_losses
 from .model import SQUASHES, ActorCritic, RunningMeanStd
@@ -306,8 +306,12 @@ def _advantages(buf: _Rollout, model, rms, config: PPOConfig, obs: np.ndarray):
     return val, adv, ret
 
 
-def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig, stop=None) -> dict[str, float]:
-    """`epochs` passes of minibatch steps on the clipped objective; the last losses."""
+def _optimise(
+    model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig, stop=None, critic_only: bool = False
+) -> dict[str, float]:
+    """`epochs` passes of minibatch steps on the clipped objective; the last losses. With
+    `critic_only` (`PPOConfig.critic_warmup`), the steps descend the value loss alone: the
+    actor and its log-std get no gradient, which Adam leaves as they are."""
     bound = bound_weights(config.bound_coef)
     expert = expert_weights(config)
     flat = lambda a: a.reshape(a.shape[0] * a.shape[1], *a.shape[2:])  # noqa: E731
@@ -350,6 +354,8 @@ def _optimise(model, optimiser, buf: _Rollout, val, adv, ret, config: PPOConfig,
             if any(expert):
                 losses["imitation_loss"] = imitation_loss(dist.mean, b_expert[idx], b_expert_mask[idx], expert)
                 losses["loss"] = losses["loss"] + losses["imitation_loss"]
+            if critic_only:
+                losses["loss"] = config.value_coef * losses["value_loss"]
             optimiser.zero_grad()
             losses["loss"].backward()
             # Actor and critic are clipped apart: the value loss, in squared returns, would
@@ -453,6 +459,23 @@ def _checkpoint_network(out: str | None) -> tuple[list[int], str] | None:
     saved = torch.load(ckpt, weights_only=False).get("config", {})
     hidden = saved.get("hidden")
     return ([int(h) for h in hidden], saved.get("squash") or "clip") if hidden else None
+
+
+def critic_warmup(config: PPOConfig) -> int:
+    """`PPOConfig.critic_warmup` as a number of updates: as set, or 10 when `init` is an
+    exported file without a critic and 0 otherwise; a bad value is a `ConfigError`
+    naming it."""
+    w = config.critic_warmup
+    if w is not None:
+        if isinstance(w, bool) or not isinstance(w, int) or w < 0:
+            _config_error("critic_warmup", f"critic_warmup = {w!r}: allowed a whole number ≥ 0, or None")
+        return w
+    if config.init is None:
+        return 0
+    from ..policy import policy_file
+
+    path = policy_file(config.init)
+    return 0 if path.endswith(".pt") or has_critic(path) else 10
 
 
 def initial_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, RunningMeanStd]:
@@ -565,6 +588,7 @@ def train(
     expert_weights(config)
     check_traffic_helm(config)
     check_benchmark(config)
+    warmup = critic_warmup(config)
     if config.threads:
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()
@@ -618,7 +642,11 @@ def train(
                 u0 = time.perf_counter()
                 learners = obs if traffic is None else obs[~traffic]
                 val, adv, ret = _advantages(buf, model, rms, config, learners)
-                stats = _optimise(model, optimiser, buf, val, adv, ret, config, stop)
+                # Counted in the run's updates, so that a run resumed during its warm-up
+                # finishes it.
+                warming = update < warmup
+                stats = _optimise(model, optimiser, buf, val, adv, ret, config, stop, critic_only=warming)
+                stats["critic_only"] = float(warming)
                 update_s = time.perf_counter() - u0
                 total = steps * n
                 steps_done += total
