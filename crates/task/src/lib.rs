@@ -45,6 +45,6 @@ pub use outcome::{EpisodeStatus, Outcome, outcome, terminal_reward};
 pub use reward::{RewardInput, RewardParams, RewardTerms, step_reward};
 pub use shaping::{
     ColregShaping, EncounterMemory, OwnMotion, StandOnReference, apparent_term, classify_track,
-    clearance_term, colreg_shaping, keep_course_term, shaping_term, stand_on_change,
+    clearance_term, colreg_shaping, keep_course_term, land_term, shaping_term, stand_on_change,
     update_situations,
 };

@@ -388,8 +388,9 @@ pub fn step_reward(input: &RewardInput<'_>, params: &RewardParams) -> RewardTerm
         heading,
         waypoint: (input.to_waypoint != DVec2::ZERO)
             .then(|| input.to_waypoint.y.atan2(input.to_waypoint.x)),
-        // Read by the course-keeping term only: no pass over the rays without it.
-        land: if params.colreg.keep_weight != 0.0 {
+        // Read by the course-keeping and land-clearance terms only: no pass over the rays
+        // without them.
+        land: if params.colreg.keep_weight != 0.0 || params.colreg.land_weight != 0.0 {
             aeolus_sensors::nearest_hit(input.sonar, input.sonar_range)
         } else {
             f64::INFINITY

@@ -132,6 +132,12 @@ pub struct ColregShaping {
     /// No course-keeping charge while a sonar return lies nearer than this, m, so that the
     /// term never holds a vessel on a course into land. Default 100.
     pub keep_land_range: f64,
+    /// Weight w_land of the land-clearance term per physics step ([`land_term`]; not a
+    /// rule's, good seamanship). Default 0: off.
+    pub land_weight: f64,
+    /// Distance d_land within which the land-clearance term charges the nearest sonar
+    /// return, m. Default 50.
+    pub land_distance: f64,
 }
 
 /// What a stand-on vessel's change of course Δψ is measured from
@@ -170,6 +176,8 @@ impl Default for ColregShaping {
             keep_weight: 0.0,
             keep_deg: 10.0,
             keep_land_range: 100.0,
+            land_weight: 0.0,
+            land_distance: 50.0,
         }
     }
 }
@@ -218,6 +226,8 @@ impl ColregShaping {
         check(key("keep_weight"), self.keep_weight, 0.0, 100.0, "")?;
         check(key("keep_deg"), self.keep_deg, 0.1, 180.0, " degrees")?;
         check(key("keep_land_range"), self.keep_land_range, 0.0, 1e5, " m")?;
+        check(key("land_weight"), self.land_weight, 0.0, 100.0, "")?;
+        check(key("land_distance"), self.land_distance, 0.1, 1e4, " m")?;
         Ok(())
     }
 
@@ -251,7 +261,7 @@ pub struct OwnMotion {
     /// (read only by `stand_on_reference` `either` and `waypoint`).
     pub waypoint: Option<f64>,
     /// Distance to the nearest sonar return, m; infinite where none (read only by the
-    /// course-keeping term).
+    /// course-keeping and land-clearance terms).
     pub land: f64,
 }
 
@@ -382,6 +392,19 @@ pub fn clearance_term(track: &Track, params: &ColregShaping) -> f64 {
     -(1.0 - track.distance / params.safe_distance).max(0.0)
 }
 
+/// The land-clearance term, in [−1, 0]: −(1 − d/d_land) for the nearest sonar return at
+/// `land` m inside d_land (`land_distance`), 0 beyond it or without one.
+///
+/// Why, beside the paper's r_S (eq. 54-57): r_S charges each ray by the speed toward it,
+/// p_r·U_Land·e^{−ζ_L/U_Land²}, which vanishes as the vessel slows (at 1 m/s it is e^{−10}
+/// of p_r 10 m from land), so that a policy with its waypoint beyond an island learned to
+/// slow down and creep onto it rather than turn away (issue 17: `builtin:colav` in the
+/// islands suite, land dead ahead from 144 m, its yaw held within 0.1 while its thrust fell
+/// from 0.93 to 0.1). This term charges the distance alone.
+pub fn land_term(land: f64, params: &ColregShaping) -> f64 {
+    -(1.0 - land / params.land_distance).max(0.0)
+}
+
 /// The apparent-action term of the encounter `memory`, in [0, 1]: give-way (head-on,
 /// crossing with the target to starboard), the own vessel's turn to starboard since the
 /// encounter began over Δψ_ref (`course_deg`), at most 1; a turn to port, or any other
@@ -425,7 +448,8 @@ pub fn keep_course_term(
 /// their terms + w_so · Σ over the stand-on ones of theirs (w_so = `stand_on_weight`,
 /// by default w_C) + w_app · Σ over them of their apparent-action terms + w_clear · Σ over the
 /// tracks of their clearance terms + w_keep · the course-keeping term
-/// ([`keep_course_term`]); 0 with every weight 0, the paper's reward. An
+/// ([`keep_course_term`]) + w_land · the land-clearance term ([`land_term`]); 0 with every
+/// weight 0, the paper's reward. An
 /// encounter whose target is no longer tracked gets no term.
 pub fn colreg_shaping(
     own: &OwnMotion,
@@ -470,6 +494,9 @@ pub fn colreg_shaping(
     }
     if params.keep_weight != 0.0 {
         r_c += params.keep_weight * keep_course_term(own, tracks, encounters, params);
+    }
+    if params.land_weight != 0.0 {
+        r_c += params.land_weight * land_term(own.land, params);
     }
     r_c
 }

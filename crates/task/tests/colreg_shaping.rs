@@ -7,8 +7,8 @@ use aeolus_colreg::Situation;
 use aeolus_sensors::{SonarReturn, Track};
 use aeolus_task::{
     ColregShaping, EncounterMemory, OwnMotion, RewardInput, RewardParams, StandOnReference,
-    apparent_term, classify_track, clearance_term, colreg_shaping, keep_course_term, shaping_term,
-    stand_on_change, step_reward, update_situations,
+    apparent_term, classify_track, clearance_term, colreg_shaping, keep_course_term, land_term,
+    shaping_term, stand_on_change, step_reward, update_situations,
 };
 use glam::DVec2;
 
@@ -640,6 +640,95 @@ fn bad_shaping_constants_name_their_key() {
         ),
     ] {
         params.colreg = bad;
+        assert_eq!(params.validate("rewards").unwrap_err().key, key);
+    }
+}
+
+#[test]
+fn the_land_clearance_term_charges_the_nearest_return_whatever_the_speed() {
+    let p = ColregShaping {
+        land_weight: 0.6,
+        land_distance: 50.0,
+        ..ColregShaping::default()
+    };
+    // −(1 − d/d_land) inside d_land, 0 at and beyond it and without a return.
+    assert_eq!(land_term(0.0, &p), -1.0);
+    assert!((land_term(20.0, &p) + 0.6).abs() < 1e-12);
+    assert_eq!(land_term(50.0, &p), 0.0);
+    assert_eq!(land_term(f64::INFINITY, &p), 0.0);
+    // Through the reward: a return dead ahead at 0.1 × 150 m = 15 m, at 1 and at 5 m/s.
+    let ray = SonarReturn {
+        direction: glam::DVec3::X,
+        bearing: 0.0,
+        hit: true,
+        fraction: 0.1,
+    };
+    let params = RewardParams {
+        colreg: p,
+        ..RewardParams::default()
+    };
+    let at = |speed: f64| {
+        let input = RewardInput {
+            velocity: DVec2::Y * speed,
+            forward: DVec2::Y,
+            to_waypoint: DVec2::Y,
+            collision: false,
+            sonar: &[ray],
+            sonar_range: 150.0,
+            tracks: &[],
+            max_speed: 25.0,
+            max_steps: 10_000.0,
+            encounters: &[],
+        };
+        step_reward(&input, &params)
+    };
+    let (slow, fast) = (at(1.0), at(5.0));
+    // r_C is w_land·(1 − 15/50) at either speed ...
+    for terms in [slow, fast] {
+        assert!((terms.r_c + 0.6 * 0.7).abs() < 1e-12, "{}", terms.r_c);
+    }
+    // ... where the paper's r_S, p_r·U·e^{−ζ/U²}, all but vanishes at 1 m/s (e^{−15}).
+    assert!(
+        slow.r_s.abs() < 1e-7 && fast.r_s < -0.01,
+        "{} {}",
+        slow.r_s,
+        fast.r_s
+    );
+    // Off by default: the paper's reward.
+    let paper = RewardParams::default();
+    let input = RewardInput {
+        velocity: DVec2::Y,
+        forward: DVec2::Y,
+        to_waypoint: DVec2::Y,
+        collision: false,
+        sonar: &[ray],
+        sonar_range: 150.0,
+        tracks: &[],
+        max_speed: 25.0,
+        max_steps: 10_000.0,
+        encounters: &[],
+    };
+    assert_eq!(step_reward(&input, &paper).r_c, 0.0);
+    for (bad, key) in [
+        (
+            ColregShaping {
+                land_weight: -0.1,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.land_weight",
+        ),
+        (
+            ColregShaping {
+                land_distance: 0.0,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.land_distance",
+        ),
+    ] {
+        let params = RewardParams {
+            colreg: bad,
+            ..RewardParams::default()
+        };
         assert_eq!(params.validate("rewards").unwrap_err().key, key);
     }
 }
