@@ -638,6 +638,20 @@ fn bad_shaping_constants_name_their_key() {
             },
             "rewards.colreg.keep_land_range",
         ),
+        (
+            ColregShaping {
+                land_weight: -0.1,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.land_weight",
+        ),
+        (
+            ColregShaping {
+                land_distance: 0.0,
+                ..ColregShaping::default()
+            },
+            "rewards.colreg.land_distance",
+        ),
     ] {
         params.colreg = bad;
         assert_eq!(params.validate("rewards").unwrap_err().key, key);
@@ -663,11 +677,7 @@ fn the_land_clearance_term_charges_the_nearest_return_whatever_the_speed() {
         hit: true,
         fraction: 0.1,
     };
-    let params = RewardParams {
-        colreg: p,
-        ..RewardParams::default()
-    };
-    let at = |speed: f64| {
+    let at = |speed: f64, colreg: ColregShaping| {
         let input = RewardInput {
             velocity: DVec2::Y * speed,
             forward: DVec2::Y,
@@ -680,9 +690,13 @@ fn the_land_clearance_term_charges_the_nearest_return_whatever_the_speed() {
             max_steps: 10_000.0,
             encounters: &[],
         };
+        let params = RewardParams {
+            colreg,
+            ..RewardParams::default()
+        };
         step_reward(&input, &params)
     };
-    let (slow, fast) = (at(1.0), at(5.0));
+    let (slow, fast) = (at(1.0, p), at(5.0, p));
     // r_C is w_land·(1 − 15/50) at either speed ...
     for terms in [slow, fast] {
         assert!((terms.r_c + 0.6 * 0.7).abs() < 1e-12, "{}", terms.r_c);
@@ -695,40 +709,5 @@ fn the_land_clearance_term_charges_the_nearest_return_whatever_the_speed() {
         fast.r_s
     );
     // Off by default: the paper's reward.
-    let paper = RewardParams::default();
-    let input = RewardInput {
-        velocity: DVec2::Y,
-        forward: DVec2::Y,
-        to_waypoint: DVec2::Y,
-        collision: false,
-        sonar: &[ray],
-        sonar_range: 150.0,
-        tracks: &[],
-        max_speed: 25.0,
-        max_steps: 10_000.0,
-        encounters: &[],
-    };
-    assert_eq!(step_reward(&input, &paper).r_c, 0.0);
-    for (bad, key) in [
-        (
-            ColregShaping {
-                land_weight: -0.1,
-                ..ColregShaping::default()
-            },
-            "rewards.colreg.land_weight",
-        ),
-        (
-            ColregShaping {
-                land_distance: 0.0,
-                ..ColregShaping::default()
-            },
-            "rewards.colreg.land_distance",
-        ),
-    ] {
-        let params = RewardParams {
-            colreg: bad,
-            ..RewardParams::default()
-        };
-        assert_eq!(params.validate("rewards").unwrap_err().key, key);
-    }
+    assert_eq!(at(1.0, ColregShaping::default()).r_c, 0.0);
 }
