@@ -69,8 +69,8 @@ class _Rollout:
     term_sums: dict[str, float] = field(default_factory=dict)
     env_s: float = 0.0
     """Wall time inside `env.step` (the simulator), s."""
-    collect_s: float = 0.0
-    """Wall time of the whole collection (the simulator, the policy, the bookkeeping), s."""
+    act_s: float = 0.0
+    """Wall time of the rest of the collection (the policy's sampling, the bookkeeping), s."""
 
     @classmethod
     def empty(cls, steps: int, n: int, obs_size: int) -> _Rollout:
@@ -284,7 +284,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
         obs = next_obs
         if bar is not None:
             bar.update(int(learn.sum()))
-    buf.collect_s = time.perf_counter() - c0
+    buf.act_s = time.perf_counter() - c0 - buf.env_s
     return buf, obs
 
 
@@ -381,7 +381,7 @@ def _record(
         # Where the update's wall time went: the simulator, the rest of the collection (the
         # policy's sampling, the bookkeeping), and the optimisation (GAE and the epochs).
         "time/env_s": buf.env_s,
-        "time/act_s": buf.collect_s - buf.env_s,
+        "time/act_s": buf.act_s,
         "time/update_s": update_s,
         "episodes": len(returns),
         "mean_return": float(np.mean(returns)) if returns else float("nan"),
