@@ -19,8 +19,9 @@ pub struct EvalArgs {
     pub suite: String,
     /// The own ship's controller: `autopilot` (no collision avoidance), `velocity_obstacle`
     /// or `sbmpc` (on its radar; add `:truth` for ground truth), `sbmpc_stand_on` (SB-MPC
-    /// that holds course for a vessel it stands on for until 80 m), or `policy:PATH` (an
-    /// exported policy, from the working folder, or `builtin:NAME`).
+    /// that holds course for a vessel it stands on for until 190 m, inside the early range
+    /// from which Rule 17(a)(ii) lets it act when the give-way vessel has not), or
+    /// `policy:PATH` (an exported policy, from the working folder, or `builtin:NAME`).
     #[arg(long, default_value = "autopilot")]
     pub own: String,
     /// Runs of every case (they differ by the sea's seed).

@@ -88,8 +88,9 @@ pub struct SbmpcParams {
     /// (b)). Default `None`: every close target counts, as Johansen's SB-MPC, which acts
     /// for a stand-on target as soon as its predicted distance falls under d_safe (the
     /// benchmark's rule 17 fails in every stand-on encounter for it). The benchmark's
-    /// `sbmpc_stand_on` sets 80 (on the radar, to the hull): its first manoeuvre then
-    /// comes at about 73 m between centres, inside the late range of 80 m.
+    /// `sbmpc_stand_on` sets 190 (on the radar, to the hull): its first manoeuvre then
+    /// comes inside the early range of 200 m between centres, from which Rule 17(a)(ii)
+    /// lets a stand-on vessel act when the give-way vessel has not.
     pub stand_on_range: Option<f64>,
 }
 

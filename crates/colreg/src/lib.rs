@@ -32,5 +32,5 @@ pub use encounter::{Role, Situation, classify};
 pub use metrics::{Manoeuvre, PairMetrics, Side, pair_metrics};
 pub use params::{ParamError, ScoreParams};
 pub use route::{RouteMetrics, route_metrics};
-pub use score::{Penalties, Verdict, judge, safety_score};
+pub use score::{Penalties, Verdict, judge, safety_score, stand_on_free_range};
 pub use track::{Sample, Track, cpa, relative_bearing_deg, wrap};

@@ -19,14 +19,14 @@ pub enum Side {
     Starboard,
 }
 
-/// The own ship's first evident manoeuvre: a course change of
+/// A vessel's first evident manoeuvre: a course change of
 /// [`ScoreParams::manoeuvre_course_deg`] or a speed change of
 /// [`ScoreParams::manoeuvre_speed_ratio`] from its initial heading and speed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manoeuvre {
     /// When, s.
     pub t: f64,
-    /// Range to the target then, m (between centres).
+    /// Range to the other vessel then, m (between centres).
     pub range: f64,
 }
 
@@ -58,6 +58,10 @@ pub struct PairMetrics {
     pub crossed_ahead: bool,
     /// The first evident manoeuvre before the closest point of approach, if any.
     pub manoeuvre: Option<Manoeuvre>,
+    /// The target's own first evident manoeuvre before the closest point of approach (the
+    /// same thresholds, from its own initial heading and speed), if any: whether a vessel
+    /// the own ship stands on for took action, and from how far (Rule 17(a)(ii)).
+    pub target_manoeuvre: Option<Manoeuvre>,
     /// Largest alteration to starboard from the initial heading before the closest point
     /// of approach, degrees (≥ 0).
     pub max_starboard_deg: f64,
@@ -112,6 +116,7 @@ pub fn pair_metrics(
         },
         crossed_ahead: crossed_ahead(a, b),
         manoeuvre: first_manoeuvre(&a[..=k_cpa], b, p),
+        target_manoeuvre: first_manoeuvre(&b[..=k_cpa], a, p),
         max_starboard_deg: changes.starboard,
         max_port_deg: changes.port,
         speed_ratio: changes.speed_ratio,
@@ -133,6 +138,7 @@ impl PairMetrics {
             passing: Side::Port,
             crossed_ahead: false,
             manoeuvre: None,
+            target_manoeuvre: None,
             max_starboard_deg: 0.0,
             max_port_deg: 0.0,
             speed_ratio: [1.0, 1.0],
@@ -172,11 +178,12 @@ fn alterations(own: &[Sample]) -> Alterations {
     out
 }
 
-/// The first sample of `own` whose heading or speed has changed evidently from the first.
-fn first_manoeuvre(own: &[Sample], target: &[Sample], p: &ScoreParams) -> Option<Manoeuvre> {
+/// The first sample of `own` whose heading or speed has changed evidently from the first,
+/// with the range to `other` then (the two sampled at the same times).
+fn first_manoeuvre(own: &[Sample], other: &[Sample], p: &ScoreParams) -> Option<Manoeuvre> {
     let first = own.first()?;
     let v0 = first.speed().max(1e-6);
-    own.iter().zip(target).find_map(|(s, t)| {
+    own.iter().zip(other).find_map(|(s, t)| {
         let turn = wrap(s.heading - first.heading).to_degrees().abs();
         let dv = (s.speed() / v0 - 1.0).abs();
         (turn >= p.manoeuvre_course_deg || dv >= p.manoeuvre_speed_ratio).then(|| Manoeuvre {

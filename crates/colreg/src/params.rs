@@ -47,13 +47,16 @@ pub struct ScoreParams {
     /// The first speed change of this fraction marks the start of a manoeuvre. Default 0.2.
     pub manoeuvre_speed_ratio: f64,
     /// Range at which action counts as early, m: a give-way manoeuvre begun farther out has
-    /// no delay penalty (Rule 16: "early and substantial action"). Default 200: 10 s
-    /// before collision at the 20 m/s of two motorboats closing head-on at 10 m/s each.
+    /// no delay penalty (Rule 16: "early and substantial action"), and a stand-on vessel
+    /// whose give-way vessel has not manoeuvred by then may act from here on (Rule
+    /// 17(a)(ii): its failure to act is apparent; [`crate::score::stand_on_free_range`]).
+    /// Default 200: 10 s before collision at the 20 m/s of two motorboats closing head-on
+    /// at 10 m/s each.
     pub early_range: f64,
     /// Range at which action is late, m: a give-way manoeuvre begun this close has the
-    /// whole delay penalty, and a stand-on vessel may act from here on (Rule 17(a)(ii),
-    /// (b)). Default 80: 4 s before collision closing at 20 m/s, about the time the
-    /// motorboat needs to turn 90°.
+    /// whole delay penalty, and a stand-on vessel whose give-way vessel did manoeuvre
+    /// before the early range may act from here on (Rule 17(b)). Default 80: 4 s before
+    /// collision closing at 20 m/s, about the time the motorboat needs to turn 90°.
     pub late_range: f64,
     /// Weight of the delay penalty. Default 0.3.
     pub delay_weight: f64,

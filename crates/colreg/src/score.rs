@@ -21,7 +21,8 @@ pub struct Penalties {
     pub starboard_passing: f64,
     /// Give-way in a crossing: crossed ahead of the stand-on vessel.
     pub crossing_ahead: f64,
-    /// Stand-on: changed course or speed before action was required.
+    /// Stand-on: changed course or speed before action was allowed
+    /// ([`stand_on_free_range`]): 0 from there in, 1 the early-to-late width farther out.
     pub stand_on_change: f64,
     /// A port turn where the rule forbids one.
     pub port_turn: f64,
@@ -92,8 +93,9 @@ fn manoeuvre_penalties(m: &PairMetrics, p: &ScoreParams) -> Penalties {
 ///   ahead of the stand-on vessel, with a readily apparent manoeuvre begun no later than
 ///   the late range;
 /// - **overtaking** (Rule 13): at or beyond the safe distance;
-/// - **stand-on** (Rule 17): course and speed held until the late range (where action by
-///   the stand-on vessel becomes allowed), and in a crossing no readily apparent
+/// - **stand-on** (Rule 17): course and speed held until action is allowed — the early
+///   range where the give-way vessel had not manoeuvred by then (17(a)(ii)), else the late
+///   range (17(b)); see [`stand_on_free_range`] — and in a crossing no readily apparent
 ///   alteration to port for the vessel on its port side.
 ///
 /// Scores: give-way `safety × (1 − w_d·delay) × (1 − not_apparent)`, less the weighted
@@ -208,7 +210,28 @@ fn give_way(
         - p.crossing_ahead_weight * pen.crossing_ahead
 }
 
-/// Rule 17: keep course and speed until action is required; crossing, no port turn.
+/// The range between centres from which a stand-on vessel may change course or speed, m.
+///
+/// Rule 17(a)(ii) lets it act "as soon as it becomes apparent to her that the vessel
+/// required to keep out of the way is not taking appropriate action", and Rule 16 asks
+/// that action to be early: a give-way vessel that has not manoeuvred by the early range
+/// ([`ScoreParams::early_range`]) is not taking it, so from there the stand-on vessel may
+/// act. Where the give-way vessel did manoeuvre before the early range, the stand-on
+/// vessel holds on until the late range ([`ScoreParams::late_range`]), where Rule 17(b)
+/// obliges it to act if collision cannot be avoided by the give-way vessel alone.
+pub fn stand_on_free_range(m: &PairMetrics, p: &ScoreParams) -> f64 {
+    let gave_way = m
+        .target_manoeuvre
+        .is_some_and(|man| man.range > p.early_range);
+    if gave_way {
+        p.late_range
+    } else {
+        p.early_range
+    }
+}
+
+/// Rule 17: keep course and speed until action is allowed ([`stand_on_free_range`]);
+/// crossing, no port turn.
 fn stand_on(
     m: &PairMetrics,
     p: &ScoreParams,
@@ -216,14 +239,17 @@ fn stand_on(
     pen: &mut Penalties,
     failures: &mut Vec<String>,
 ) -> f64 {
+    // Graded over the width of the give-way vessel's window, early − late: no penalty
+    // from where action is allowed, the whole of it that much farther out.
+    let free = stand_on_free_range(m, p);
     pen.stand_on_change = m.manoeuvre.map_or(0.0, |man| {
-        ((man.range - p.late_range) / (p.early_range - p.late_range)).clamp(0.0, 1.0)
+        ((man.range - free) / (p.early_range - p.late_range)).clamp(0.0, 1.0)
     });
-    let held = m.manoeuvre.is_none_or(|man| man.range <= p.late_range);
+    let held = m.manoeuvre.is_none_or(|man| man.range <= free);
     require(
         failures,
         held,
-        "did not stand on: manoeuvred before action was required",
+        "did not stand on: manoeuvred before action was allowed",
     );
     if m.situation == Situation::CrossingStandOn {
         require(

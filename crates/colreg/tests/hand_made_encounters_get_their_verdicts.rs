@@ -259,6 +259,89 @@ fn a_stand_on_vessel_holding_on_passes_and_one_turning_to_port_early_fails() {
     assert!(v.score < 0.3, "{v:?}");
 }
 
+/// Rule 17(a)(ii) and (b): a stand-on vessel may act from the early range when its
+/// give-way vessel has not manoeuvred by then, and only from the late range when it has.
+#[test]
+fn a_stand_on_vessel_may_act_once_the_give_way_vessel_has_failed_to() {
+    let p = ScoreParams::default();
+    let own = Boat::new(0.0, 0.0, 90.0, 5.0);
+    let give_way = Boat::new(-300.0, 300.0, 0.0, 5.0);
+    // The give-way vessel holds on; the own ship turns 60° to starboard at 150 m, inside
+    // the early range of 200 m: allowed, no penalty.
+    let (o, t) = sail(
+        own,
+        give_way,
+        &alter_at(90.0, 5.0, 150.0, -60.0),
+        &hold(0.0, 5.0),
+        150.0,
+    );
+    let (m, v) = verdict_of(&o, &t);
+    assert_eq!(m.situation, Situation::CrossingStandOn);
+    assert!(m.target_manoeuvre.is_none(), "{m:?}");
+    assert_eq!(aeolus_colreg::stand_on_free_range(&m, &p), p.early_range);
+    let man = m.manoeuvre.expect("the own ship turned");
+    assert!(man.range < 150.0 && man.range > 140.0, "{man:?}");
+    assert!(!m.collision);
+    assert_eq!(v.penalties.stand_on_change, 0.0, "{v:?}");
+    assert!(
+        !v.failures.iter().any(|f| f.contains("did not stand on")),
+        "{v:?}"
+    );
+    // The same turn at 260 m, before the give-way vessel's failure is apparent: failed,
+    // the penalty graded over the 120 m from the early range, (r − 200)/120 with r just
+    // under 260 m (the turn is seen a sample after it begins, 3.5 m closer at 7.07 m/s).
+    let (o, t) = sail(
+        own,
+        give_way,
+        &alter_at(90.0, 5.0, 260.0, -60.0),
+        &hold(0.0, 5.0),
+        150.0,
+    );
+    let (m, v) = verdict_of(&o, &t);
+    let man = m.manoeuvre.expect("the own ship turned");
+    assert!(man.range < 260.0 && man.range > 250.0, "{man:?}");
+    assert!(!v.passed);
+    assert!(
+        v.failures.iter().any(|f| f.contains("did not stand on")),
+        "{v:?}"
+    );
+    let expected = (man.range - 200.0) / 120.0;
+    assert!(
+        (v.penalties.stand_on_change - expected).abs() < 1e-12,
+        "{v:?}"
+    );
+    assert!(expected > 0.4 && expected < 0.5);
+    // The give-way vessel turns to starboard at 250 m, beyond the early range: the own
+    // ship must now hold on to the late range (Rule 17(b)), and its turn at 150 m fails.
+    let (o, t) = sail(
+        own,
+        give_way,
+        &alter_at(90.0, 5.0, 150.0, -60.0),
+        &alter_at(0.0, 5.0, 250.0, -60.0),
+        150.0,
+    );
+    let (m, v) = verdict_of(&o, &t);
+    let theirs = m.target_manoeuvre.expect("the give-way vessel turned");
+    assert!(
+        theirs.range > p.early_range && theirs.range < 250.0,
+        "{theirs:?}"
+    );
+    assert_eq!(aeolus_colreg::stand_on_free_range(&m, &p), p.late_range);
+    assert!(!v.passed);
+    assert!(
+        v.failures.iter().any(|f| f.contains("did not stand on")),
+        "{v:?}"
+    );
+    // (r − 80)/120 with r ≈ 150 m.
+    assert!(
+        (v.penalties.stand_on_change - (m.manoeuvre.unwrap().range - 80.0) / 120.0).abs() < 1e-12
+    );
+    assert!(
+        v.penalties.stand_on_change > 0.5 && v.penalties.stand_on_change < 0.6,
+        "{v:?}"
+    );
+}
+
 #[test]
 fn an_overtaking_vessel_that_keeps_clear_passes() {
     let (own, target) = sail(

@@ -93,10 +93,10 @@ fn controller_names_are_checked() {
 /// The paper's rule-17 case: the own ship crosses with a vessel on its port side that
 /// steers for its own waypoint and avoids nobody.
 #[test]
-fn sbmpc_stand_on_holds_course_until_the_late_range_where_sbmpc_manoeuvres_at_once() {
+fn sbmpc_stand_on_holds_course_until_the_early_range_where_sbmpc_manoeuvres_at_once() {
     let mut suite = SuiteSpec::load("paper").unwrap();
     suite.cases.retain(|c| c.name == "rule15-crossing-stand-on");
-    let late = aeolus_colreg::ScoreParams::default().late_range;
+    let early = aeolus_colreg::ScoreParams::default().early_range;
     for own in ["sbmpc", "sbmpc_stand_on"] {
         let options = EvalOptions {
             own: own_controller(own, &suite).unwrap(),
@@ -108,12 +108,18 @@ fn sbmpc_stand_on_holds_course_until_the_late_range_where_sbmpc_manoeuvres_at_on
         let first = e.metrics.manoeuvre.expect("both act in the end").range;
         assert!(case.collided_with.is_empty(), "{own}: {case:?}");
         if own == "sbmpc" {
-            assert!(first > 2.0 * late, "{own}: first manoeuvre at {first} m");
+            assert!(first > 1.25 * early, "{own}: first manoeuvre at {first} m");
             assert!(!e.verdict.passed, "{own}: {:?}", e.verdict);
         } else {
-            assert!(first <= late, "{own}: first manoeuvre at {first} m");
+            // It holds on until the give-way vessel's failure to act is apparent
+            // (Rule 17(a)(ii)), then acts, turning to starboard, not toward the vessel,
+            // and keeps the safe distance the run's success asks for.
+            assert!(
+                first <= early && first > 0.8 * early,
+                "{own}: first manoeuvre at {first} m"
+            );
             assert!(e.verdict.passed, "{own}: {:?}", e.verdict);
-            // Acting in the late range, it turns to starboard, not toward the vessel.
+            assert!(case.success, "{own}: {case:?}");
             assert!(e.metrics.max_port_deg < 5.0, "{own}: {:?}", e.metrics);
         }
     }

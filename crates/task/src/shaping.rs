@@ -89,8 +89,12 @@ pub struct ColregShaping {
     /// Targets farther than this get no term, m. Default 300: beyond the 200 m at which
     /// the benchmark counts give-way action as early (`aeolus_colreg::ScoreParams`).
     pub range: f64,
-    /// A stand-on vessel may act inside this range, m (rule 17(a)(ii)). Default 80, the
-    /// benchmark's late range.
+    /// A stand-on vessel may act inside this range, m. Default 80, the benchmark's late
+    /// range, from which it lets a stand-on vessel act whose give-way vessel did manoeuvre
+    /// (rule 17(b)); where the give-way vessel has not by its early range, 200 m, the
+    /// benchmark lets it act from there (17(a)(ii), `aeolus_colreg::stand_on_free_range`).
+    /// The training scene's traffic never gives way: 200 matches the benchmark there. The
+    /// default is kept for the shipped policy's recipe.
     pub late_range: f64,
     /// Closest point of approach under which a target is a risk of collision, m.
     /// Default 60, the benchmark's.

@@ -108,6 +108,10 @@ def to_dataframe(report: dict[str, Any]):
                     "passing": m["passing"],
                     "max_starboard_deg": m["max_starboard_deg"],
                     "max_port_deg": m["max_port_deg"],
+                    # Ranges of the own ship's and the target's first evident manoeuvres
+                    # (None: none), which decide a stand-on verdict (Rule 17(a)(ii)).
+                    "manoeuvre_range_m": (m["manoeuvre"] or {}).get("range"),
+                    "target_manoeuvre_range_m": (m["target_manoeuvre"] or {}).get("range"),
                     "failures": "; ".join(v["failures"]),
                 }
             )

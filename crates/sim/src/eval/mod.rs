@@ -63,9 +63,14 @@ impl Default for EvalOptions {
 }
 
 /// The range at which `sbmpc_stand_on` begins to act for a vessel it stands on for, m
-/// (on its radar, to the hull): under the benchmark's late range of 80 m between centres
-/// ([`ScoreParams::late_range`]), so that its first manoeuvre comes when action is allowed.
-pub const SBMPC_STAND_ON_RANGE: f64 = 80.0;
+/// (on its radar, to the hull): under the benchmark's early range of 200 m between
+/// centres ([`ScoreParams::early_range`]), from which a stand-on vessel may act when its
+/// give-way vessel has not (Rule 17(a)(ii), [`aeolus_colreg::stand_on_free_range`]), so
+/// that its first manoeuvre comes when action is allowed against the benchmark's targets,
+/// which never give way. It does not ask whether the give-way vessel acted; one that had
+/// would leave it to hold on to the late range (Rule 17(b)), which SB-MPC's d_safe of
+/// 90 m does not keep.
+pub const SBMPC_STAND_ON_RANGE: f64 = 190.0;
 
 /// The controller the command line names for the own ship of `suite`, cruising at the
 /// suite's own-ship speed: `autopilot` (no collision avoidance), `velocity_obstacle` or
