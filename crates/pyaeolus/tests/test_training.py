@@ -127,6 +127,7 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "own_motion/expert.toml",
         "own_motion/cruise.toml",
         "own_motion/land.toml",
+        "own_motion/early.toml",
         "course/imitate.toml",
         "course/colav.toml",
         "course/ppo.toml",
