@@ -35,8 +35,9 @@ pub struct VoParams {
     pub range: f64,
     /// A stand-on own ship acts only once it would enter the safety radius this soon, s.
     /// Default 6: at the 7 m/s at which two 5 m/s boats close crossing at right angles,
-    /// that is 80 m between centres — the late range of the scores, from which Rule 17
-    /// lets a stand-on vessel act.
+    /// that is 80 m between centres — the late range of the scores, where Rule 17(b)
+    /// obliges a stand-on vessel to act (the scores allow it from 200 m where the
+    /// give-way vessel has not acted, `aeolus_colreg::stand_on_free_range`).
     pub stand_on_time: f64,
     /// Spacing of the candidate headings, degrees. Default 5.
     pub heading_step_deg: f64,

@@ -70,7 +70,7 @@ pub struct ScoreParams {
     /// Default 0.5.
     pub crossing_ahead_weight: f64,
     /// Weight of the stand-on vessel's penalty for changing course or speed before action
-    /// is required. Default 0.5.
+    /// is allowed. Default 0.5.
     pub stand_on_weight: f64,
     /// Weight of the penalty for a port turn (Rule 14(a); Rule 17(c) for a stand-on vessel
     /// crossing). Default 0.5.

@@ -2,7 +2,9 @@
 //! situations of canonical geometries, a port-to-port head-on pass (passes) and a
 //! starboard-to-starboard one (fails), a give-way vessel passing astern (passes) and one
 //! crossing ahead (fails), a stand-on vessel holding on (passes) and one turning to port
-//! early (fails), an overtaking vessel keeping clear.
+//! early (fails), a stand-on vessel acting once its give-way vessel has failed to (passes)
+//! and before that, or after the give-way vessel acted (fails), an overtaking vessel
+//! keeping clear.
 
 use std::f64::consts::FRAC_PI_2;
 
