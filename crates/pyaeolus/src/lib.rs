@@ -588,6 +588,15 @@ impl PyPolicy {
         self.policy.scene.clone()
     }
 
+    /// The controller a residual policy's actions are added to (JSON, its file's `base`
+    /// metadata), or None for a policy that steers alone.
+    #[getter]
+    fn base_json(&self) -> Option<String> {
+        self.policy
+            .base
+            .map(|b| serde_json::to_string(&b).expect("a base serialises"))
+    }
+
     /// Its source: the file or the built-in name it was loaded from.
     #[getter]
     fn name(&self) -> String {

@@ -119,6 +119,9 @@ def test_bad_env_config_names_the_key():
     with pytest.raises(aeolus.ConfigError, match="expert_coef") as e:
         ar.rllib_config(PPOConfig(expert_coef=[0.0, 1.0]), tiny_env_config())
     assert e.value.key == "expert_coef"
+    with pytest.raises(aeolus.ConfigError, match="base") as e:
+        ar.rllib_config(PPOConfig(base="sbmpc"), tiny_env_config())
+    assert e.value.key == "base"
     with pytest.raises(aeolus.ConfigError, match="benchmark") as e:
         ar.rllib_config(PPOConfig(benchmark="imazu"), tiny_env_config())
     assert e.value.key == "benchmark"

@@ -133,6 +133,7 @@ def test_the_help_shows_every_default_and_needs_no_torch():
         "course/ppo.toml",
         "course/slow.toml",
         "course/refine.toml",
+        "residual/sbmpc.toml",
     ],
 )
 def test_every_shipped_recipe_builds_its_scene_and_its_hyperparameters(name):
@@ -487,8 +488,20 @@ def test_traffic_agents_steer_for_their_waypoints_and_are_not_trained_on(tmp_pat
     assert state["config"]["traffic"] == 1
 
 
-def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_path):
+def _tiny_run(tmp_path, tables: str):
+    """128 decisions of `python -m aeolus.train` on one calm 2-vessel area with the TOML
+    `tables` added; the run's folder and the scene file."""
     from aeolus.train.cli import main
+
+    config = tmp_path / "scene.toml"
+    config.write_text("grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n" + tables)
+    out = tmp_path / "run"
+    assert main(["--config", str(config), "--out", str(out), "--hidden", "8", "--buffer-size", "64",
+                 "--batch-size", "32", "--total-steps", "128"]) == 0
+    return out, config
+
+
+def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_path):
     from aeolus.train.ppo_config import PPOConfig
     from aeolus.train.trainer import check_traffic_helm
 
@@ -515,12 +528,7 @@ def test_sbmpc_traffic_is_steered_by_the_scene_and_bad_settings_are_named(tmp_pa
     assert e.value.key == "traffic_speed"
     check_traffic_helm(PPOConfig(traffic_helm="waypoint", traffic_speed=0.0))  # unused there
     # A run with SB-MPC traffic: the learner's decisions only, the helm recorded.
-    config = tmp_path / "scene.toml"
-    config.write_text('grid = 1\nagents_per_area = 2\nislands = false\n[sea.calm]\n'
-                      '[ppo]\ntraffic = 1\ntraffic_helm = "sbmpc"\n')
-    out = tmp_path / "run"
-    assert main(["--config", str(config), "--out", str(out), "--hidden", "8", "--buffer-size", "64",
-                 "--batch-size", "32", "--total-steps", "128"]) == 0
+    out, _ = _tiny_run(tmp_path, '[ppo]\ntraffic = 1\ntraffic_helm = "sbmpc"\n')
     state = torch.load(out / "checkpoint.pt", weights_only=False)
     assert state["steps"] == 128 and state["config"]["traffic_helm"] == "sbmpc"
 
@@ -826,3 +834,67 @@ def test_the_benchmark_keeps_the_most_successful_policy_then_the_best_scored(tmp
     assert best["update"] == 3 and best["steps"] == 300
     assert best["tallies"]["success_rate"] == 0.5 and best["tallies"]["mean_score"] == 0.3
     assert (tmp_path / BEST_FILE).read_text() == "policy of update 3"
+
+
+def test_a_residual_policy_with_no_correction_steers_exactly_as_sbmpc_executing(tmp_path):
+    # The trainer's collection with `base = "sbmpc"` and a network whose mean is zero (and
+    # whose spread is e⁻²⁰) against SB-MPC's own decisions executed in a twin scene of
+    # the same seed: the same states, step by step. So the base is decided once a decision,
+    # on the state acted in, kept from one to the next, and the action is its sum with the
+    # network's.
+    from aeolus.train.model import ActorCritic, RunningMeanStd
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import _base_step, _collect, _Episodes
+
+    def scene():
+        return aeolus.VecEnv({"grid": 1, "agents_per_area": 3, "islands": False, "sea": {"calm": {}},
+                              "encounters": 1.0, "action": {"cruise_speed": 5.0}})
+
+    config = PPOConfig(base="sbmpc", base_stand_on_range=190.0)
+    agents = np.arange(3)
+    twin, env = scene(), scene()
+    expected, _ = twin.reset(seed=3)
+    obs, _ = env.reset(seed=3)
+    size = obs.shape[1] + 2
+    model = ActorCritic(size, 2, [8])
+    with torch.no_grad():
+        model.actor[-1].weight.zero_()
+        model.actor[-1].bias.zero_()
+        model.log_std.fill_(-20.0)
+    base = _base_step(env, agents, config, 5.0)
+    for _ in range(40):
+        buf, obs, base = _collect(env, model, RunningMeanStd(size), config, obs, _Episodes(3, 10**6, 5), 5,
+                                  base=base, cruise=5.0)
+        for _ in range(5):
+            expected, *_ = twin.step(twin.sbmpc_actions(agents, 5.0, 190.0))
+        np.testing.assert_allclose(obs, expected, atol=1e-5)
+    # The network saw the base's action behind the scene's observation.
+    assert buf.obs.shape[2] == size
+    moved = np.abs(buf.obs[:, :, -2:]).max()
+    assert moved > 0.05, moved
+
+
+def test_a_residual_run_exports_its_base_and_bad_settings_are_named(tmp_path):
+    from aeolus.train.ppo_config import PPOConfig
+    from aeolus.train.trainer import check_base
+
+    for field, value, scene in [
+        ("base", "telepathy", {}),
+        ("base_stand_on_range", -1.0, {}),
+        ("base", "sbmpc", {"action": {"steering": "course"}}),
+    ]:
+        with pytest.raises(aeolus.ConfigError) as e:
+            check_base(PPOConfig(**{"base": "sbmpc", field: value}), scene)
+        assert e.value.key == field
+    check_base(PPOConfig(), {"action": {"steering": "course"}})  # no base: nothing to check
+    out, config = _tiny_run(tmp_path, '[action]\ncruise_speed = 5.0\n[ppo]\nbase = "sbmpc"\nbase_stand_on_range = 150.0\n')
+    policy = aeolus.load_policy(str(out / "policy.safetensors"))
+    assert policy.base == {"kind": "sbmpc", "stand_on_range": 150.0}
+    scene_length = aeolus.VecEnv(str(config)).single_observation_space.shape[0]
+    assert policy.observation_length == scene_length + 2
+    assert aeolus.load_policy("builtin:colav").base is None
+    # It steers a benchmark case natively, on its base.
+    from aeolus.eval import evaluate
+
+    report = evaluate(str(out / "policy.safetensors"), "paper")
+    assert len(report["cases"]) == 7

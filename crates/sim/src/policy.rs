@@ -75,6 +75,47 @@ impl PolicySensors {
     }
 }
 
+/// The controller a residual policy's actions are added to: its file's `base` metadata
+/// (JSON, `{"kind": "sbmpc", "stand_on_range": 190.0}`), absent for a policy that steers
+/// alone. With a base, the network observes the base's action (thrust, yaw) appended to
+/// the observation ([`BASE_OBSERVATIONS`] more inputs) and the vessel is steered by their
+/// sum, clipped to [−1, 1]: residual policy learning (Silver et al. 2018, Johannink et al.
+/// 2019), where a network learns the correction to a controller rather than the whole
+/// behaviour. Why here: the SB-MPC baseline keeps the rules between vessels but sees no
+/// land, and a network learned from a fresh start kept clear by turning the wrong way
+/// (issue 17); a correction on top starts from the baseline's behaviour and is trained on
+/// what the baseline lacks.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PolicyBase {
+    /// The SB-MPC baseline on the policy's own radar, deciding at each of its decisions
+    /// ([`crate::world::sbmpc_helm::SbmpcHelm`]) at the cruise speed (the scenario's
+    /// `speed`, else the policy's `[action] cruise_speed`, else its own speed), the
+    /// baseline's default parameters otherwise.
+    Sbmpc {
+        /// Holds course and speed for a vessel it stands on for until that vessel is this
+        /// close, m ([`aeolus_colav::sbmpc::SbmpcParams::stand_on_range`]). None: acts for
+        /// every target.
+        #[serde(default)]
+        stand_on_range: Option<f64>,
+    },
+}
+
+/// The inputs a base adds to a residual policy's observation: its thrust and yaw.
+pub const BASE_OBSERVATIONS: usize = 2;
+
+impl PolicyBase {
+    /// The SB-MPC parameters of an `sbmpc` base.
+    pub fn sbmpc_params(&self) -> aeolus_colav::sbmpc::SbmpcParams {
+        match *self {
+            PolicyBase::Sbmpc { stand_on_range } => aeolus_colav::sbmpc::SbmpcParams {
+                stand_on_range,
+                ..Default::default()
+            },
+        }
+    }
+}
+
 /// What is wrong with a policy file.
 #[derive(Debug, thiserror::Error)]
 pub enum PolicyError {
@@ -147,6 +188,8 @@ pub struct Policy {
     pub scene: Option<String>,
     /// The trainer's hyperparameters (JSON), when the file records them.
     pub ppo: Option<String>,
+    /// The controller its actions are added to, for a residual policy.
+    pub base: Option<PolicyBase>,
     /// The file it was loaded from (or the name given to [`Policy::from_bytes`]).
     pub name: String,
 }
@@ -309,9 +352,26 @@ impl Policy {
                 .map_err(|e| bad!(name, "metadata `scene`: {e}"))?,
             None => PolicySensors::default(),
         };
+        let base = match meta.get("base") {
+            Some(json) => {
+                let base = serde_json::from_str::<PolicyBase>(json)
+                    .map_err(|e| bad!(name, "metadata `base`: {e}"))?;
+                base.sbmpc_params()
+                    .validate()
+                    .map_err(|e| bad!(name, "metadata `base`: {e}"))?;
+                if sensors.action.steering != crate::task::Steering::Yaw {
+                    return Err(bad!(
+                        name,
+                        "metadata `base` needs a policy steering by yaw (its scene's `[action] steering`)"
+                    ));
+                }
+                Some(base)
+            }
+            None => None,
+        };
         // A file without the scene is checked where it is put to use
         // ([`crate::world::PolicyPilot::check`]): it may be a network of its own.
-        let len = sensors.layout().len;
+        let len = sensors.layout().len + base.map_or(0, |_| BASE_OBSERVATIONS);
         if scene.is_some() && len != first.inputs {
             return Err(bad!(
                 name,
@@ -329,6 +389,7 @@ impl Policy {
             sensors,
             scene,
             ppo: meta.get("ppo").cloned(),
+            base,
             name: name.to_owned(),
         })
     }
@@ -336,6 +397,12 @@ impl Policy {
     /// Length of the observation it takes.
     pub fn observation_length(&self) -> usize {
         self.layers[0].inputs
+    }
+
+    /// Length of the observation its sensors and base give: the sensors' layout, and the
+    /// base's action behind it ([`BASE_OBSERVATIONS`]) for a residual policy.
+    pub fn expected_observation_length(&self) -> usize {
+        self.sensors.layout().len + self.base.map_or(0, |_| BASE_OBSERVATIONS)
     }
 
     /// The action [thrust, yaw] ∈ [−1, 1]² for `obs` (of [`Policy::observation_length`]).

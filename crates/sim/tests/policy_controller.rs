@@ -54,13 +54,26 @@ fn affine_policy(
     let b0 = vec![0.0f32; 2];
     let w1 = vec![0.0, 0.0, gain / a, -gain / a];
     let b1 = vec![thrust, second];
+    two_layer_policy(version, len, [&w0, &b0, &w1, &b1], extra)
+}
+
+/// A two-layer `aeolus-mlp-v1` file of `len` inputs (normalisation the identity) from its
+/// weights and biases [w0, b0, w1, b1] (the hidden width from b0), with the metadata
+/// `extra` besides the required keys.
+fn two_layer_policy(
+    version: u32,
+    len: usize,
+    [w0, b0, w1, b1]: [&[f32]; 4],
+    extra: Vec<(String, String)>,
+) -> Vec<u8> {
+    let hidden = b0.len();
     let mean = vec![0.0f32; len];
     let var = vec![1.0f32; len];
     let data = [
-        ("layer.0.weight", bytes(&w0), vec![2, len]),
-        ("layer.0.bias", bytes(&b0), vec![2]),
-        ("layer.1.weight", bytes(&w1), vec![2, 2]),
-        ("layer.1.bias", bytes(&b1), vec![2]),
+        ("layer.0.weight", bytes(w0), vec![hidden, len]),
+        ("layer.0.bias", bytes(b0), vec![hidden]),
+        ("layer.1.weight", bytes(w1), vec![2, hidden]),
+        ("layer.1.bias", bytes(b1), vec![2]),
         ("obs_mean", bytes(&mean), vec![len]),
         ("obs_var", bytes(&var), vec![len]),
     ];
@@ -392,4 +405,114 @@ fn a_course_steering_policy_is_held_on_its_course_by_the_heading_loop() {
     // A file without the key steers by yaw, as every file before the option.
     let plain = Policy::from_bytes(&steering_policy(LAYOUT_VERSION), "plain").unwrap();
     assert_eq!(plain.sensors.action.steering, Steering::Yaw);
+}
+
+/// A residual policy on the SB-MPC base (`base` metadata) whose network gives
+/// `sign`·(the base's action), exactly: its hidden units read the two inputs behind the
+/// sensors' observation, where the pilot writes the base's (thrust, yaw), through the
+/// SiLU identity SiLU(a·x) − SiLU(−a·x) = a·x.
+fn residual_policy(sign: f32, base: &str) -> Vec<u8> {
+    residual_policy_in(sign, base, None)
+}
+
+/// [`residual_policy`] with the training scene's JSON `scene` as its metadata.
+fn residual_policy_in(sign: f32, base: &str, scene: Option<&str>) -> Vec<u8> {
+    let len = ObservationLayout::new(50, &ObservationSpec::default()).len + 2;
+    let a = 0.5f32;
+    let mut w0 = vec![0.0f32; 4 * len];
+    for (row, (input, s)) in [(len - 2, a), (len - 2, -a), (len - 1, a), (len - 1, -a)]
+        .into_iter()
+        .enumerate()
+    {
+        w0[row * len + input] = s;
+    }
+    let w1 = vec![sign / a, -sign / a, 0.0, 0.0, 0.0, 0.0, sign / a, -sign / a];
+    let extra = [("base".to_string(), base.to_string())]
+        .into_iter()
+        .chain(scene.map(|s| ("scene".to_string(), s.to_string())))
+        .collect();
+    two_layer_policy(LAYOUT_VERSION, len, [&w0, &[0.0; 4], &w1, &[0.0; 2]], extra)
+}
+
+#[test]
+fn a_residual_policy_sees_its_base_and_steers_by_the_sum() {
+    // The network that adds nothing (0 times the base) sails the base, SB-MPC, to the
+    // waypoint; the one that adds the base's negative cancels it exactly, and the vessel
+    // lies where it started. So the base's action is what the network reads behind its
+    // observation, and the vessel is steered by their sum.
+    let base = r#"{"kind": "sbmpc", "stand_on_range": 190.0}"#;
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().to_path_buf();
+    for (file, sign) in [("adds_nothing", 0.0), ("cancels", -1.0)] {
+        let bytes = residual_policy(sign, base);
+        let p = Policy::from_bytes(&bytes, file).unwrap();
+        assert_eq!(
+            p.base,
+            Some(aeolus_sim::policy::PolicyBase::Sbmpc {
+                stand_on_range: Some(190.0)
+            })
+        );
+        assert_eq!(p.observation_length(), p.expected_observation_length());
+        std::fs::write(dir.join(format!("{file}.safetensors")), bytes).unwrap();
+    }
+    let run = |file: &str| {
+        let spec = policy_trial(
+            &format!("{file}.safetensors"),
+            Some(5.0),
+            60.0,
+            vec![[150.0, 60.0]],
+        );
+        let (_, summary) = run_scenario(&spec, &dir, |_, _| {}).unwrap();
+        summary.vessels["motorboat"].clone()
+    };
+    let sails = run("adds_nothing");
+    assert_eq!(sails.waypoints_reached, 1, "{sails:?}");
+    let still = run("cancels");
+    assert_eq!(still.waypoints_reached, 0);
+    // Against a policy that steers alone with action zero: the vessel settling into the
+    // water from its start pose moves it the same few metres, and no more.
+    std::fs::write(
+        dir.join("idle.safetensors"),
+        affine_policy(LAYOUT_VERSION, [0.0, 0.0], 0.0, 50, Vec::new()),
+    )
+    .unwrap();
+    let idle = run("idle");
+    assert!(
+        (still.distance_m - idle.distance_m).abs() < 0.05 && idle.distance_m < 10.0,
+        "{still:?} against {idle:?}"
+    );
+    // A file without `base` steers alone; an unknown base, a bad stand-on range, or a
+    // base on a policy steering by course, is refused naming `base`.
+    let plain = steering_policy(LAYOUT_VERSION);
+    assert!(Policy::from_bytes(&plain, "plain").unwrap().base.is_none());
+    let with = |base: &str, scene: Option<&str>| {
+        Policy::from_bytes(&residual_policy_in(0.0, base, scene), "residual").map(|_| ())
+    };
+    let err = with(r#"{"kind": "telepathy"}"#, None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("metadata `base`"), "{err}");
+    let err = with(r#"{"kind": "sbmpc", "stand_on_range": -5.0}"#, None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("metadata `base`"), "{err}");
+    let scene = serde_json::to_string(&TrainingSpec::default()).unwrap();
+    assert!(with(base, Some(&scene)).is_ok());
+    let mut course = TrainingSpec::default();
+    course.action.steering = aeolus_sim::task::Steering::Course;
+    let err = with(base, Some(&serde_json::to_string(&course).unwrap()))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("steering by yaw"), "{err}");
+    // The same weights under a scene whose sensors give two inputs fewer than it takes
+    // less its base's: refused, naming the lengths.
+    let mut fewer = TrainingSpec::default();
+    fewer.sonar.rays = 49;
+    let err = with(base, Some(&serde_json::to_string(&fewer).unwrap()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("the sensors it was trained with give"),
+        "{err}"
+    );
 }

@@ -128,6 +128,9 @@ class Policy:
     def scene_json(self) -> str | None:
         """The training scene's configuration it records (JSON), or None."""
     @property
+    def base_json(self) -> str | None:
+        """The controller a residual policy's actions are added to (JSON), or None."""
+    @property
     def name(self) -> str: ...
 
 def builtin_policies() -> list[str]:

@@ -6,7 +6,10 @@ trained on to its deterministic action in [-1, 1]: (thrust, yaw), or for a polic
 with `[action] steering = "course"` (`LoadedPolicy.steering`) (thrust, course offset from
 the waypoint's bearing over the course range), which a heading loop turns into a yaw;
 `aeolus.eval.evaluate` runs it natively, cases in parallel, with the sensors and the
-steering it was trained with.
+steering it was trained with. A residual policy (`LoadedPolicy.base`, trained with
+`[ppo] base`) takes its base controller's action (thrust, yaw) behind the observation and
+gives the correction added to it; the base's decisions need the simulator's state, so it
+steers a vessel natively only (`aeolus.eval.evaluate`, a scenario's `policy` controller).
 """
 
 from __future__ import annotations
@@ -58,6 +61,13 @@ class LoadedPolicy:
         """The training scene's configuration the file records (its sensors, rewards,
         encounters...), or None for a file written before it was recorded."""
         text = self.native.scene_json
+        return None if text is None else json.loads(text)
+
+    @property
+    def base(self) -> dict[str, Any] | None:
+        """The controller its actions are added to (`{"kind": "sbmpc", "stand_on_range":
+        190.0}`) for a residual policy, or None for one that steers alone."""
+        text = self.native.base_json
         return None if text is None else json.loads(text)
 
     @property

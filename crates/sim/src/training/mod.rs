@@ -11,4 +11,4 @@ mod traffic;
 pub use picture::scene_picture;
 pub use scene::{Agent, AgentStats, StepBatch, TrainingModel, TrainingScene};
 pub use spec::{Autoreset, TrainingSpec};
-pub use traffic::{SbmpcAdvice, TrafficPilot};
+pub use traffic::SbmpcAdvice;

@@ -73,7 +73,7 @@ pub struct Agent {
     pub stats: AgentStats,
     /// Its SB-MPC pilot's scratch, where the trainer steers it as traffic
     /// ([`TrainingScene::sbmpc_actions`]); reset with every episode.
-    pub traffic: super::TrafficPilot,
+    pub traffic: crate::world::sbmpc_helm::SbmpcHelm,
     /// The heading loop that holds its course action (`[action] steering = "course"`);
     /// reset with every episode.
     pub course_helm: Helm,
@@ -377,7 +377,7 @@ fn spawn_agents(
             outcome: Outcome::Running,
             pending_reset: false,
             stats: AgentStats::default(),
-            traffic: super::TrafficPilot::default(),
+            traffic: crate::world::sbmpc_helm::SbmpcHelm::default(),
             course_helm: Helm::default(),
             thrust: 0.0,
         });
@@ -528,7 +528,7 @@ impl TrainingScene {
         agent.steps = 0;
         agent.collision_steps = 0;
         agent.episode_return = 0.0;
-        agent.traffic = super::TrafficPilot::default();
+        agent.traffic = crate::world::sbmpc_helm::SbmpcHelm::default();
         agent.course_helm = Helm::default();
     }
 

@@ -10,22 +10,19 @@
 //! (issue 17). Traffic that keeps out of the way when it is the give-way vessel (rules
 //! 15, 16) makes standing on pay.
 //!
+//! The same decisions are a residual policy's base (the trainer's `[ppo] base = "sbmpc"`):
+//! a learner's SB-MPC decided and kept as a traffic vessel's, the network's correction
+//! added to it.
+//!
 //! The trainer keeps the mask of which agents are traffic; the scene keeps each one's
-//! helm and last behaviour ([`TrafficPilot`], scratch reset with every episode).
+//! helm and last behaviour ([`SbmpcHelm`], scratch reset with every episode).
 
 use super::scene::TrainingScene;
 use crate::error::SimError;
 use crate::task::Steering;
-use crate::world::colav_pilot::tracked_vessels;
-use crate::world::controller::{Helm, bearing};
-use aeolus_colav::Vessel;
-use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
+use crate::world::sbmpc_helm::SbmpcHelm;
+use aeolus_colav::sbmpc::SbmpcParams;
 use aeolus_sensors::nearest_hit;
-use glam::DVec2;
-
-/// The least speed SB-MPC plans at when asked to plan at the vessel's own speed, m/s: a
-/// vessel at rest still has a course to steer for.
-pub const MIN_PLANNING_SPEED: f64 = 1.0;
 
 /// SB-MPC's advice for one vessel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,17 +35,10 @@ pub struct SbmpcAdvice {
     pub acting: bool,
 }
 
-/// The SB-MPC pilot's scratch for one traffic vessel.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct TrafficPilot {
-    helm: Helm,
-    last: Behaviour,
-}
-
 impl TrainingScene {
     /// The SB-MPC baseline's action (thrust, yaw) for each of `agents`, steering for its
     /// waypoint at `speed` (m/s; `None`: at its own speed over ground, at least
-    /// [`MIN_PLANNING_SPEED`], so that its predictions are of the motion the vessel has)
+    /// [`MIN_PLANNING_SPEED`](crate::world::sbmpc_helm::MIN_PLANNING_SPEED), so that its predictions are of the motion the vessel has)
     /// and keeping clear, by the rules, of the vessels its radar
     /// tracks, with the baseline's default parameters and `stand_on_range`
     /// ([`SbmpcParams::stand_on_range`]: `None` acts for every target, as the baseline);
@@ -112,25 +102,21 @@ impl TrainingScene {
         let mut actions = Vec::with_capacity(agents.len());
         for &i in agents {
             let input = self.controller_input(i);
-            let own = Vessel {
-                position: DVec2::from_array(input.position),
-                velocity: self.world.body_state(i).linear_velocity.truncate(),
-                heading: input.heading,
-            };
+            let velocity = self.world.body_state(i).linear_velocity.truncate();
             let agent = &mut self.agents[i];
-            let others = tracked_vessels(&own, &agent.radar.tracks);
-            let course = bearing(input.position, agent.waypoint.to_array());
             let mut pilot = if executed {
                 agent.traffic
             } else {
-                TrafficPilot::default()
+                SbmpcHelm::default()
             };
-            let speed = speed.unwrap_or(own.velocity.length().max(MIN_PLANNING_SPEED));
-            let near = sbmpc::counted(&own, &others, &params);
-            let b = sbmpc::choose_among(&own, &near, course, speed, pilot.last, &params);
-            pilot.last = b;
-            let v = b.velocity(course, speed);
-            let helm = pilot.helm.steer(&input, v.y.atan2(v.x), v.length());
+            let d = pilot.decide(
+                &input,
+                velocity,
+                &agent.radar.tracks,
+                agent.waypoint.to_array(),
+                speed,
+                &params,
+            );
             if executed {
                 agent.traffic = pilot;
             }
@@ -138,14 +124,12 @@ impl TrainingScene {
             // behaviour SB-MPC chose (course − offset, also when its speed factor is 0) as
             // an offset from the waypoint's bearing.
             let second = match steering.steering {
-                Steering::Yaw => helm.yaw(),
-                Steering::Course => {
-                    steering.course_action(course, course - b.course_offset_deg.to_radians())
-                }
+                Steering::Yaw => d.yaw,
+                Steering::Course => steering.course_action(d.waypoint_course, d.course),
             };
             actions.push(SbmpcAdvice {
-                action: [helm.thrust(), second],
-                acting: !near.is_empty(),
+                action: [d.thrust, second],
+                acting: d.acting,
             });
         }
         Ok(actions)

@@ -26,6 +26,7 @@ pub mod model;
 pub mod pilots;
 pub mod policy_pilot;
 pub mod region;
+pub mod sbmpc_helm;
 pub mod sea;
 pub mod spec;
 #[allow(clippy::module_inception)]

@@ -1,5 +1,6 @@
 //! [`ControllerSpec::Policy`](super::ControllerSpec::Policy): a trained policy steering a
-//! scenario's vessel along its waypoints from the paper's observation.
+//! scenario's vessel along its waypoints from the paper's observation; a residual policy
+//! ([`PolicyBase`]) on top of its base controller's action.
 
 use std::sync::Arc;
 
@@ -8,7 +9,8 @@ use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
 use super::controller::{Controller, ControllerInput, Helm, Perception};
-use crate::policy::{Policy, PolicyError};
+use super::sbmpc_helm::SbmpcHelm;
+use crate::policy::{Policy, PolicyBase, PolicyError};
 use crate::task::{ObservationInput, Steering, observe, speed_cap};
 
 /// A policy pilot: the sensors and waypoint progress of one vessel, and the action the
@@ -29,6 +31,9 @@ pub struct PolicyPilot {
     action: Action,
     /// The heading loop of a course-steering policy ([`Steering::Course`]).
     helm: Helm,
+    /// The SB-MPC decisions of a residual policy's base ([`PolicyBase::Sbmpc`]).
+    base: SbmpcHelm,
+    base_params: Option<aeolus_colav::sbmpc::SbmpcParams>,
 }
 
 impl PolicyPilot {
@@ -36,7 +41,7 @@ impl PolicyPilot {
     /// was trained with ([`Policy::sensors`], the defaults for a file that does not say;
     /// any vessel carries them, as the policy observes through its own).
     pub fn check(policy: &Policy) -> Result<(), PolicyError> {
-        let len = policy.sensors.layout().len;
+        let len = policy.expected_observation_length();
         if policy.observation_length() == len {
             Ok(())
         } else {
@@ -62,8 +67,9 @@ impl PolicyPilot {
         max_speed: f64,
         cruise: Option<f64>,
     ) -> Self {
-        let len = policy.sensors.layout().len;
+        let len = policy.expected_observation_length();
         let cruise = cruise.or(policy.sensors.action.cruise_speed);
+        let base_params = policy.base.as_ref().map(PolicyBase::sbmpc_params);
         Self {
             policy,
             waypoints,
@@ -78,6 +84,8 @@ impl PolicyPilot {
             steps: 0,
             action: Action::default(),
             helm: Helm::default(),
+            base: SbmpcHelm::default(),
+            base_params,
         }
     }
 }
@@ -115,6 +123,7 @@ impl Controller for PolicyPilot {
             self.next += 1;
             self.leg_start = f64::NAN;
             self.helm = Helm::default();
+            self.base = SbmpcHelm::default();
         }
         let Some(&wp) = self.waypoints.get(self.next) else {
             self.action = Action::default(); // done: engine stopped, helm amidships
@@ -155,22 +164,40 @@ impl Controller for PolicyPilot {
             &sensors.observation,
             &mut self.obs,
         );
+        let input = ControllerInput {
+            position: p.position.to_array(),
+            heading: p.forward.y.atan2(p.forward.x),
+            speed: me.velocity.truncate().length(),
+            yaw_rate: p.yaw_rate,
+            dt: p.dt * sensors.decision_period as f64,
+        };
+        // A residual policy sees its base's action behind its sensors' observation, and
+        // steers by the sum (as the trainer's `[ppo] base` trains it).
+        let base = self.base_params.as_ref().map(|params| {
+            let d = self.base.decide(
+                &input,
+                me.velocity.truncate(),
+                &self.radar.tracks,
+                wp,
+                self.cruise,
+                params,
+            );
+            let at = self.obs.len() - crate::policy::BASE_OBSERVATIONS;
+            self.obs[at] = d.thrust as f32;
+            self.obs[at + 1] = d.yaw as f32;
+            [d.thrust, d.yaw]
+        });
         let [thrust, second] = self.policy.act(&self.obs);
         let action = &sensors.action;
         let yaw = match action.steering {
             Steering::Yaw => second,
             // As the training scene does: the heading loop run once a decision, its yaw
             // held until the next.
-            Steering::Course => {
-                let input = ControllerInput {
-                    position: p.position.to_array(),
-                    heading: p.forward.y.atan2(p.forward.x),
-                    speed: me.velocity.truncate().length(),
-                    yaw_rate: p.yaw_rate,
-                    dt: p.dt * sensors.decision_period as f64,
-                };
-                self.helm.course_yaw(action, &input, wp, second)
-            }
+            Steering::Course => self.helm.course_yaw(action, &input, wp, second),
+        };
+        let (thrust, yaw) = match base {
+            Some([t, y]) => ((t + thrust).clamp(-1.0, 1.0), (y + yaw).clamp(-1.0, 1.0)),
+            None => (thrust, yaw),
         };
         self.action = Action::new(thrust, yaw).unwrap_or_default();
     }

@@ -122,6 +122,14 @@ def rllib_config(
         error = ConfigError(f"expert_coef = {ppo.expert_coef}: only `python -m aeolus.train` has the expert; allowed 0")
         error.key = "expert_coef"
         raise error
+    if ppo.base is not None:
+        # The base's decisions are asked of the scene before the policy's and added to its
+        # action, which RLlib's env runners do not do.
+        from .._aeolus import ConfigError
+
+        error = ConfigError(f"base = {ppo.base!r}: only `python -m aeolus.train` has the base controller; allowed None")
+        error.key = "base"
+        raise error
     if ppo.benchmark is not None:
         # The benchmark runs between updates on the trainer's own network, which the
         # RLlib trainer's loop does not expose.

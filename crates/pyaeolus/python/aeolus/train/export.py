@@ -23,6 +23,7 @@ def export_policy(
     path: str | os.PathLike[str],
     scene: str | None = None,
     ppo: str | None = None,
+    base: str | None = None,
 ) -> None:
     """Writes `layer.{k}.weight` / `layer.{k}.bias` for every linear layer of the actor (in
     order; SiLU between them), `obs_mean`, `obs_var`, the policy's `log_std` and the
@@ -32,7 +33,8 @@ def export_policy(
     layer's output becomes the mean action), `layout_version`, `obs_clip`,
     `critic_layers`, `obs_count` (the samples the normalisation has seen) and, when given, `scene` (the training scene's configuration as JSON,
     whose sonar, radar, observation and decision period the native policy controller
-    adopts) and `ppo` (the hyperparameters as JSON).
+    adopts), `ppo` (the hyperparameters as JSON) and `base` (a residual policy's base
+    controller as JSON, `PPOConfig.base`: the native controller adds the actions to it).
 
     Why the critic: PPO fine-tuning from an actor with an untrained critic begins with
     advantages that are noise, and its first updates undo the policy (`builtin:colav`
@@ -66,6 +68,8 @@ def export_policy(
         metadata["scene"] = scene
     if ppo is not None:
         metadata["ppo"] = ppo
+    if base is not None:
+        metadata["base"] = base
     save_file(tensors, os.fspath(path), metadata=metadata)
 
 

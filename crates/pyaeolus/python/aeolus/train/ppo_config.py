@@ -53,6 +53,24 @@ class PPOConfig:
     (`aeolus_sim::training::traffic`)."""
     traffic_speed: float = 5.0
     """Cruise speed of the `sbmpc` traffic, m/s (the benchmark's target speed)."""
+    base: str | None = None
+    """A controller the policy's actions are added to (residual policy learning, Silver
+    et al. 2018): `sbmpc`, the SB-MPC baseline on each learner's own radar at the scene's
+    cruise speed (`[action] cruise_speed`, else the learner's own speed), its decisions
+    kept from one to the next as a vessel executing them keeps them
+    (`Scene.sbmpc_actions`). The network observes the base's (thrust, yaw) behind the
+    scene's observation and the vessel is steered by the sum, clipped to [−1, 1]; a fresh
+    network's near-zero output starts the policy at the baseline. Recorded in the
+    exported file (`base`), which the native controller follows. Needs `[action]
+    steering = "yaw"`. None: the policy steers alone (the paper's). Why: SB-MPC keeps the
+    rules between vessels but sees no land, and every network trained here alone kept
+    clear of vessels by turning too early or to port (issue 17); a correction learns
+    what the baseline lacks from where the baseline is."""
+    base_stand_on_range: float | None = 190.0
+    """With `base`: SB-MPC holds course and speed for a vessel it stands on for until that
+    vessel is this close, m (the benchmark's `sbmpc_stand_on`: rule 17(a)(ii) allows
+    action from the early range, 200 m, where the give-way vessel has not acted). None:
+    acts for every target."""
     policy_coef: float = 1.0
     """Weight of PPO's clipped surrogate in the loss (1: PPO as published). 0 with
     `expert_coef`: the policy learns by imitation alone on the states it visits itself

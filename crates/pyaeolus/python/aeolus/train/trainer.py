@@ -224,6 +224,44 @@ def check_traffic_helm(config: PPOConfig) -> None:
         _config_error("traffic_speed", f"traffic_speed {config.traffic_speed}: allowed (0, 50] m/s")
 
 
+#: The controllers a residual policy's actions can be added to (`PPOConfig.base`).
+BASES = ("sbmpc",)
+
+
+def check_base(config: PPOConfig, scene_config: dict[str, Any]) -> None:
+    """A `base` not in `BASES`, a bad `base_stand_on_range`, or a base over a scene that
+    steers by course, is a `ConfigError` naming it."""
+    if config.base is None:
+        return
+    if config.base not in BASES:
+        _config_error("base", f"base {config.base!r}: allowed one of {', '.join(BASES)}, or None")
+    r = config.base_stand_on_range
+    if r is not None and not (isinstance(r, (int, float)) and math.isfinite(r) and r >= 0.0):
+        _config_error("base_stand_on_range", f"base_stand_on_range {r!r}: allowed a distance ≥ 0 m, or None")
+    if steers_by_course(scene_config):
+        _config_error("base", 'base needs a scene steering by yaw: `[action] steering = "yaw"`')
+
+
+def base_metadata(config: PPOConfig) -> str | None:
+    """The exported file's `base` metadata (JSON) for `config.base`, or None."""
+    if config.base is None:
+        return None
+    return json.dumps({"kind": config.base, "stand_on_range": config.base_stand_on_range})
+
+
+def _base_step(env, learners: np.ndarray, config: PPOConfig, cruise: float | None) -> np.ndarray | None:
+    """The base controller's decision (thrust, yaw) for each learner in the present state
+    (`config.base`; None without), executed: it keeps its behaviour and helm for the next."""
+    if config.base is None:
+        return None
+    return env.sbmpc_actions(learners, cruise, config.base_stand_on_range)
+
+
+def _with_base(obs: np.ndarray, base: np.ndarray | None) -> np.ndarray:
+    """The network's observation: the scene's, and the base's action behind it."""
+    return obs if base is None else np.concatenate([obs, base.astype(obs.dtype)], axis=1)
+
+
 def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig, course: bool) -> np.ndarray:
     """The actions of the traffic agents (the mask `traffic`) by `config.traffic_helm`, in
     the scene's action space (`course`: its second action a course offset)."""
@@ -232,12 +270,17 @@ def _traffic_step(env, obs: np.ndarray, traffic: np.ndarray, config: PPOConfig, 
     return traffic_actions(obs[traffic], config, course)
 
 
-def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None, course=False):
+def _collect(
+    env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=None, traffic=None, stop=None, course=False,
+    base=None, cruise=None,
+):
     """Runs the current policy for `steps` decisions from `obs` (moving `bar`), the agents
-    of the mask `traffic` on `traffic_actions` and left out of the buffer; returns the
-    buffer and the observations after it."""
+    of the mask `traffic` on `traffic_actions` and left out of the buffer, and with
+    `config.base` the learners' actions added to the base's `base` (decided on `obs`);
+    returns the buffer, the observations after it and the base's decision on them."""
     learn = np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic
-    buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1])
+    extra = 0 if base is None else base.shape[1]
+    buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1] + extra)
     actions = np.zeros((env.num_envs, 2))
     use_expert = any(expert_weights(config))
     learners = np.flatnonzero(learn)
@@ -245,7 +288,7 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
     for t in range(steps):
         if stop is not None:
             stop.check()
-        x = _features(obs[learn], rms, config, update=True)
+        x = _features(_with_base(obs[learn], base), rms, config, update=True)
         with torch.no_grad():
             xt = torch.from_numpy(x)
             dist = model.distribution(xt)
@@ -254,6 +297,9 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
             value = model.value(xt)
         act = action.numpy()
         actions[learn] = np.clip(act, -1.0, 1.0)
+        if base is not None:
+            # The residual on its base, clipped as the native controller clips it.
+            actions[learn] = np.clip(actions[learn] + base, -1.0, 1.0)
         if use_expert:
             # The expert's advice on the state the policy acted in, before the step.
             advice, acting = env.sbmpc_advice(learners, config.expert_speed, config.expert_stand_on_range)
@@ -274,7 +320,9 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
         buf.done[t] = done
         # Truncated episodes bootstrap from their final observation's value.
         if trunc.any():
-            fx = _features(info["final_obs"][learn], rms, config, update=False)
+            # A truncated episode's last state has no base decision of its own (the scene
+            # has begun the next episode): the one acted on stands in for it.
+            fx = _features(_with_base(info["final_obs"][learn], base), rms, config, update=False)
             with torch.no_grad():
                 fv = model.value(torch.from_numpy(fx.astype(np.float32))).numpy()
             buf.final[t] = np.where(trunc & ~term, fv, 0.0)
@@ -282,10 +330,11 @@ def _collect(env, model, rms, config, obs, episodes: _Episodes, steps: int, bar=
             buf.term_sums[name] = buf.term_sums.get(name, 0.0) + float(info[name][learn].mean())
         episodes.add(reward, done, info["outcome"][learn], buf)
         obs = next_obs
+        base = _base_step(env, learners, config, cruise)
         if bar is not None:
             bar.update(int(learn.sum()))
     buf.act_s = time.perf_counter() - c0 - buf.env_s
-    return buf, obs
+    return buf, obs, base
 
 
 def _advantages(buf: _Rollout, model, rms, config: PPOConfig, obs: np.ndarray):
@@ -528,13 +577,13 @@ def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
 
 
 def _judge(
-    config: PPOConfig, model, rms, scene: str, out: str | None, update: int, steps: int, best
+    config: PPOConfig, model, rms, scene: str, out: str | None, update: int, steps: int, best, base: str | None = None
 ) -> tuple[dict[str, float], dict[str, Any] | None]:
     """The benchmark of the policy as it stands (`config.benchmark`), as `benchmark/KEY`
     entries of a record with its wall time, and the best record so far."""
     b0 = time.perf_counter()
     tallies, best = run_benchmark(
-        lambda path: export_policy(model, rms, path, scene=scene, ppo=json.dumps(dataclasses.asdict(config))),
+        lambda path: export_policy(model, rms, path, scene=scene, ppo=json.dumps(dataclasses.asdict(config)), base=base),
         str(config.benchmark),
         config.benchmark_repeat,
         out,
@@ -548,7 +597,15 @@ def _judge(
 
 
 def _save(
-    out: str, model, optimiser, rms, steps_done: int, update: int, config: PPOConfig, scene: str | None = None
+    out: str,
+    model,
+    optimiser,
+    rms,
+    steps_done: int,
+    update: int,
+    config: PPOConfig,
+    scene: str | None = None,
+    base: str | None = None,
 ) -> None:
     """The checkpoint (everything `--resume` needs) and the exported policy, with the
     scene's configuration `scene` (JSON) and the hyperparameters in its metadata."""
@@ -564,7 +621,7 @@ def _save(
         os.path.join(out, "checkpoint.pt"),
     )
     policy = os.path.join(out, "policy.safetensors")
-    export_policy(model, rms, policy, scene=scene, ppo=json.dumps(dataclasses.asdict(config)))
+    export_policy(model, rms, policy, scene=scene, ppo=json.dumps(dataclasses.asdict(config)), base=base)
     # safetensors writes through a private temporary file (mode 0600): give the policy the
     # permissions of any file the user creates.
     umask = os.umask(0)
@@ -589,17 +646,19 @@ def train(
     check_traffic_helm(config)
     check_benchmark(config)
     warmup = critic_warmup(config)
+    scene_config = json.loads(env.scene.config_json())
+    check_base(config, scene_config)
+    base_meta = base_metadata(config)
     if config.threads:
         torch.set_num_threads(config.threads)
     update_threads = torch.get_num_threads()
     collect_threads = config.collect_threads or update_threads
-    scene_config = json.loads(env.scene.config_json())
     traffic = traffic_mask(scene_config["agents_per_area"], env.num_envs, config.traffic) if config.traffic else None
     course = steers_by_course(scene_config)
     n = env.num_envs - (0 if traffic is None else int(traffic.sum()))
     shape = env.single_observation_space.shape
     assert shape is not None
-    obs_size = shape[0]
+    obs_size = shape[0] + (0 if config.base is None else 2)
     resumed = _checkpoint_network(out) if resume else None
     if resumed is not None:
         # The checkpoint holds the network: its shape and squash, not the options', and no
@@ -613,6 +672,9 @@ def train(
     writer, steps_done, update = _open_run(out, resume, model, optimiser, rms)
     rollout = max(1, config.buffer_size // n)
     obs, _ = env.reset(seed=config.seed + update)
+    learner_ids = np.flatnonzero(np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic)
+    cruise = (scene_config.get("action") or {}).get("cruise_speed")
+    base = _base_step(env, learner_ids, config, cruise)
     episodes = _Episodes(n, env.scene.max_steps, env.scene.decision_period)
     history: list[dict[str, Any]] = []
     # A run that goes on compares with its own kept policy; a new run in the same folder
@@ -622,7 +684,7 @@ def train(
     if config.benchmark is not None and steps_done == 0:
         # The policy a run starts from is judged first, so that a stage that only makes
         # it worse keeps where it began.
-        start, best = _judge(config, model, rms, scene, out, 0, 0, best)
+        start, best = _judge(config, model, rms, scene, out, 0, 0, best, base_meta)
         if writer is not None:
             _write_sections(writer, start, 0)
     bar = _progress(config.total_steps, steps_done)
@@ -637,10 +699,12 @@ def train(
                 # The last buffer is cut to what is left (in whole steps of every agent).
                 steps = min(rollout, -(-(config.total_steps - steps_done) // n))
                 torch.set_num_threads(collect_threads)
-                buf, obs = _collect(env, model, rms, config, obs, episodes, steps, bar, traffic, stop, course)
+                buf, obs, base = _collect(
+                    env, model, rms, config, obs, episodes, steps, bar, traffic, stop, course, base, cruise
+                )
                 torch.set_num_threads(update_threads)
                 u0 = time.perf_counter()
-                learners = obs if traffic is None else obs[~traffic]
+                learners = _with_base(obs if traffic is None else obs[~traffic], base)
                 val, adv, ret = _advantages(buf, model, rms, config, learners)
                 # Counted in the run's updates, so that a run resumed during its warm-up
                 # finishes it.
@@ -655,7 +719,7 @@ def train(
                 if config.benchmark is not None and (
                     update % config.benchmark_every == 0 or steps_done >= config.total_steps
                 ):
-                    judged, best = _judge(config, model, rms, scene, out, update, steps_done, best)
+                    judged, best = _judge(config, model, rms, scene, out, update, steps_done, best, base_meta)
                     record.update(judged)
                 t0 = time.perf_counter()
                 history.append(record)
@@ -670,13 +734,13 @@ def train(
                     bar.set_postfix(postfix)
                 due = time.perf_counter() - last_save >= 60.0 * config.checkpoint_minutes
                 if out and (due or update % config.checkpoint_every == 0 or steps_done >= config.total_steps):
-                    _save(out, model, optimiser, rms, steps_done, update, config, scene)
+                    _save(out, model, optimiser, rms, steps_done, update, config, scene, base_meta)
                     last_save = time.perf_counter()
     except KeyboardInterrupt:
         # Stopped: the updates done so far are kept (the buffer being collected is not).
         interrupted = True
         if out:
-            _save(out, model, optimiser, rms, steps_done, update, config, scene)
+            _save(out, model, optimiser, rms, steps_done, update, config, scene, base_meta)
             print(f"\ninterrupted: checkpoint of {steps_done} decisions in {out} (--resume goes on)", file=sys.stderr)
     finally:
         torch.set_num_threads(update_threads)
