@@ -893,6 +893,7 @@ def test_a_residual_run_exports_its_base_and_bad_settings_are_named(tmp_path):
     scene_length = aeolus.VecEnv(str(config)).single_observation_space.shape[0]
     assert policy.observation_length == scene_length + 2
     assert aeolus.load_policy("builtin:colav").base is None
+    assert aeolus.load_policy("builtin:colav_residual").base == {"kind": "sbmpc", "stand_on_range": 190.0}
     # It steers a benchmark case natively, on its base.
     from aeolus.eval import evaluate
 

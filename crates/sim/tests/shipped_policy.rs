@@ -1,6 +1,7 @@
-//! The shipped policy (`assets/policies/colav.safetensors`, `builtin:colav`): it loads,
-//! matches this build's observation layout and the sensors it records, and keeps the own
-//! ship clear of the target in the paper's three Fig. 13 encounters (rules 13, 14, 15).
+//! The shipped policies (`assets/policies/colav.safetensors`, `builtin:colav`, and the
+//! residual on SB-MPC, `builtin:colav_residual`): each loads, matches this build's
+//! observation layout and the sensors it records, and keeps the own ship clear of the
+//! target in the paper's three Fig. 13 encounters (rules 13, 14, 15).
 
 use std::path::Path;
 
@@ -42,7 +43,37 @@ fn the_shipped_policy_loads_and_records_how_it_was_trained() {
 }
 
 #[test]
-fn the_shipped_policy_keeps_clear_in_the_papers_three_encounters() {
+fn the_shipped_residual_policy_loads_with_its_base_and_how_it_was_trained() {
+    use aeolus_sim::policy::PolicyBase;
+    assert!(builtin_policies().contains(&"colav_residual"));
+    let p = Policy::open("builtin:colav_residual", Path::new(".")).unwrap();
+    assert_eq!(p.layout_version, LAYOUT_VERSION);
+    // Its base is the benchmark's `sbmpc_stand_on`, and it observes the base's two actions
+    // behind its sensors' observation.
+    assert_eq!(
+        p.base,
+        Some(PolicyBase::Sbmpc {
+            stand_on_range: Some(aeolus_sim::eval::SBMPC_STAND_ON_RANGE)
+        })
+    );
+    assert_eq!(p.observation_length(), p.sensors.layout().len + 2);
+    // Trained at the benchmark's 5 m/s against traffic on SB-MPC
+    // (`assets/training/residual/sbmpc.toml`).
+    let scene: TrainingSpec = serde_json::from_str(p.scene.as_deref().unwrap()).unwrap();
+    assert_eq!(scene.action.cruise_speed, Some(5.0));
+    let ppo: serde_json::Value = serde_json::from_str(p.ppo.as_deref().unwrap()).unwrap();
+    assert_eq!(ppo["base"], "sbmpc");
+    assert_eq!(ppo["traffic_helm"], "sbmpc");
+}
+
+#[test]
+fn the_shipped_policies_keep_clear_in_the_papers_three_encounters() {
+    for own in ["policy:builtin:colav", "policy:builtin:colav_residual"] {
+        keeps_clear_in_the_papers_three_encounters(own);
+    }
+}
+
+fn keeps_clear_in_the_papers_three_encounters(own: &str) {
     let mut suite = SuiteSpec::load("paper").unwrap();
     suite.cases.retain(|c| {
         [
@@ -53,7 +84,6 @@ fn the_shipped_policy_keeps_clear_in_the_papers_three_encounters() {
         .contains(&c.name.as_str())
     });
     assert_eq!(suite.cases.len(), 3);
-    let own = "policy:builtin:colav";
     let options = EvalOptions {
         own: own_controller(own, &suite).unwrap(),
         ..EvalOptions::default()
@@ -62,15 +92,19 @@ fn the_shipped_policy_keeps_clear_in_the_papers_three_encounters() {
     for case in &report.cases {
         assert!(
             case.collided_with.is_empty() && !case.terrain_contact,
-            "{}: {case:?}",
+            "{own}, {}: {case:?}",
             case.case
         );
-        assert!(case.reached, "{}: waypoint not reached", case.case);
+        assert!(case.reached, "{own}, {}: waypoint not reached", case.case);
     }
     // All three by the rules: overtaking and head-on with an alteration to starboard, port
     // to port; the crossing with an early, readily apparent one, astern of the stand-on
     // vessel (the sixth stage's apparent-action term).
     for case in &report.cases {
-        assert!(case.colreg_passed, "{}: {:?}", case.case, case.encounters);
+        assert!(
+            case.colreg_passed,
+            "{own}, {}: {:?}",
+            case.case, case.encounters
+        );
     }
 }
