@@ -894,6 +894,14 @@ def test_a_residual_run_exports_its_base_and_bad_settings_are_named(tmp_path):
     assert policy.observation_length == scene_length + 2
     assert aeolus.load_policy("builtin:colav").base is None
     assert aeolus.load_policy("builtin:colav_residual").base == {"kind": "sbmpc", "stand_on_range": 190.0}
+    # Fine-tuning it in a run without the base is refused, naming `init` and the base.
+    from aeolus.train.trainer import initial_network
+
+    with pytest.raises(aeolus.ConfigError, match="needs `\\[ppo\\] base`") as e:
+        initial_network(PPOConfig(init=str(out / "policy.safetensors")), scene_length)
+    assert e.value.key == "init"
+    model, _ = initial_network(PPOConfig(init=str(out / "policy.safetensors"), base="sbmpc"), scene_length + 2)
+    assert model.actor[0].in_features == scene_length + 2
     # It steers a benchmark case natively, on its base.
     from aeolus.eval import evaluate
 

@@ -570,7 +570,13 @@ def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
         model.squash = config.squash or model.squash
     inputs = len(rms.mean)
     if inputs != obs_size:
-        error = ConfigError(f"init `{config.init}` takes {inputs} observations; this scene gives {obs_size}")
+        # A residual policy takes its base's two actions besides the scene's observation.
+        hint = ""
+        if config.base is None and inputs == obs_size + 2:
+            hint = " (a residual policy's, with its base's 2: the run needs `[ppo] base`)"
+        elif config.base is not None and inputs + 2 == obs_size:
+            hint = " (with `[ppo] base`'s 2: a policy that steers alone has none)"
+        error = ConfigError(f"init `{config.init}` takes {inputs} observations; this scene gives {obs_size}{hint}")
         error.key = "init"
         raise error
     return model, rms
