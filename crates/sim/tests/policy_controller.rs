@@ -337,7 +337,8 @@ fn an_unknown_builtin_policy_lists_the_shipped_ones() {
     for name in aeolus_sim::policy::builtin_policies() {
         assert!(err.contains(&format!("builtin:{name}")), "{err}");
         let p = Policy::open(&format!("builtin:{name}"), Path::new(".")).unwrap();
-        assert_eq!(p.observation_length(), p.sensors.layout().len);
+        // Its sensors' observation, and a residual's base's two actions behind it.
+        assert_eq!(p.observation_length(), p.expected_observation_length());
     }
 }
 
