@@ -104,6 +104,11 @@ pub enum PolicyBase {
 /// The inputs a base adds to a residual policy's observation: its thrust and yaw.
 pub const BASE_OBSERVATIONS: usize = 2;
 
+/// The observation `sensors` give, and a `base`'s action behind it.
+fn observation_length(sensors: &PolicySensors, base: Option<&PolicyBase>) -> usize {
+    sensors.layout().len + base.map_or(0, |_| BASE_OBSERVATIONS)
+}
+
 impl PolicyBase {
     /// The SB-MPC parameters of an `sbmpc` base.
     pub fn sbmpc_params(&self) -> aeolus_colav::sbmpc::SbmpcParams {
@@ -371,7 +376,7 @@ impl Policy {
         };
         // A file without the scene is checked where it is put to use
         // ([`crate::world::PolicyPilot::check`]): it may be a network of its own.
-        let len = sensors.layout().len + base.map_or(0, |_| BASE_OBSERVATIONS);
+        let len = observation_length(&sensors, base.as_ref());
         if scene.is_some() && len != first.inputs {
             return Err(bad!(
                 name,
@@ -402,7 +407,7 @@ impl Policy {
     /// Length of the observation its sensors and base give: the sensors' layout, and the
     /// base's action behind it ([`BASE_OBSERVATIONS`]) for a residual policy.
     pub fn expected_observation_length(&self) -> usize {
-        self.sensors.layout().len + self.base.map_or(0, |_| BASE_OBSERVATIONS)
+        observation_length(&self.sensors, self.base.as_ref())
     }
 
     /// The action [thrust, yaw] ∈ [−1, 1]² for `obs` (of [`Policy::observation_length`]).

@@ -38,7 +38,8 @@ pub struct SbmpcAdvice {
 impl TrainingScene {
     /// The SB-MPC baseline's action (thrust, yaw) for each of `agents`, steering for its
     /// waypoint at `speed` (m/s; `None`: at its own speed over ground, at least
-    /// [`MIN_PLANNING_SPEED`](crate::world::sbmpc_helm::MIN_PLANNING_SPEED), so that its predictions are of the motion the vessel has)
+    /// [`MIN_PLANNING_SPEED`](crate::world::sbmpc_helm::MIN_PLANNING_SPEED), so that its
+    /// predictions are of the motion the vessel has)
     /// and keeping clear, by the rules, of the vessels its radar
     /// tracks, with the baseline's default parameters and `stand_on_range`
     /// ([`SbmpcParams::stand_on_range`]: `None` acts for every target, as the baseline);

@@ -33,7 +33,6 @@ pub struct PolicyPilot {
     helm: Helm,
     /// The SB-MPC decisions of a residual policy's base ([`PolicyBase::Sbmpc`]).
     base: SbmpcHelm,
-    base_params: Option<aeolus_colav::sbmpc::SbmpcParams>,
 }
 
 impl PolicyPilot {
@@ -69,7 +68,6 @@ impl PolicyPilot {
     ) -> Self {
         let len = policy.expected_observation_length();
         let cruise = cruise.or(policy.sensors.action.cruise_speed);
-        let base_params = policy.base.as_ref().map(PolicyBase::sbmpc_params);
         Self {
             policy,
             waypoints,
@@ -85,7 +83,6 @@ impl PolicyPilot {
             action: Action::default(),
             helm: Helm::default(),
             base: SbmpcHelm::default(),
-            base_params,
         }
     }
 }
@@ -173,14 +170,15 @@ impl Controller for PolicyPilot {
         };
         // A residual policy sees its base's action behind its sensors' observation, and
         // steers by the sum (as the trainer's `[ppo] base` trains it).
-        let base = self.base_params.as_ref().map(|params| {
+        let params = self.policy.base.as_ref().map(PolicyBase::sbmpc_params);
+        let base = params.map(|params| {
             let d = self.base.decide(
                 &input,
                 me.velocity.truncate(),
                 &self.radar.tracks,
                 wp,
                 self.cruise,
-                params,
+                &params,
             );
             let at = self.obs.len() - crate::policy::BASE_OBSERVATIONS;
             self.obs[at] = d.thrust as f32;

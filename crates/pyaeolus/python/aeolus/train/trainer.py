@@ -227,6 +227,10 @@ def check_traffic_helm(config: PPOConfig) -> None:
 #: The controllers a residual policy's actions can be added to (`PPOConfig.base`).
 BASES = ("sbmpc",)
 
+#: The inputs a base adds to the network's observation: its thrust and yaw (the native
+#: controller's `aeolus_sim::policy::BASE_OBSERVATIONS`).
+BASE_OBSERVATIONS = 2
+
 
 def check_base(config: PPOConfig, scene_config: dict[str, Any]) -> None:
     """A `base` not in `BASES`, a bad `base_stand_on_range`, or a base over a scene that
@@ -257,6 +261,11 @@ def _base_step(env, learners: np.ndarray, config: PPOConfig, cruise: float | Non
     return env.sbmpc_actions(learners, cruise, config.base_stand_on_range)
 
 
+def _learning(env, traffic: np.ndarray | None) -> np.ndarray:
+    """The mask of the agents that learn: all, or those that are not `traffic`."""
+    return np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic
+
+
 def _with_base(obs: np.ndarray, base: np.ndarray | None) -> np.ndarray:
     """The network's observation: the scene's, and the base's action behind it."""
     return obs if base is None else np.concatenate([obs, base.astype(obs.dtype)], axis=1)
@@ -278,8 +287,8 @@ def _collect(
     of the mask `traffic` on `traffic_actions` and left out of the buffer, and with
     `config.base` the learners' actions added to the base's `base` (decided on `obs`);
     returns the buffer, the observations after it and the base's decision on them."""
-    learn = np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic
-    extra = 0 if base is None else base.shape[1]
+    learn = _learning(env, traffic)
+    extra = 0 if base is None else BASE_OBSERVATIONS
     buf = _Rollout.empty(steps, int(learn.sum()), obs.shape[1] + extra)
     actions = np.zeros((env.num_envs, 2))
     use_expert = any(expert_weights(config))
@@ -572,9 +581,9 @@ def _loaded_network(config: PPOConfig, obs_size: int) -> tuple[ActorCritic, Runn
     if inputs != obs_size:
         # A residual policy takes its base's two actions besides the scene's observation.
         hint = ""
-        if config.base is None and inputs == obs_size + 2:
+        if config.base is None and inputs == obs_size + BASE_OBSERVATIONS:
             hint = " (a residual policy's, with its base's 2: the run needs `[ppo] base`)"
-        elif config.base is not None and inputs + 2 == obs_size:
+        elif config.base is not None and inputs + BASE_OBSERVATIONS == obs_size:
             hint = " (with `[ppo] base`'s 2: a policy that steers alone has none)"
         error = ConfigError(f"init `{config.init}` takes {inputs} observations; this scene gives {obs_size}{hint}")
         error.key = "init"
@@ -664,7 +673,7 @@ def train(
     n = env.num_envs - (0 if traffic is None else int(traffic.sum()))
     shape = env.single_observation_space.shape
     assert shape is not None
-    obs_size = shape[0] + (0 if config.base is None else 2)
+    obs_size = shape[0] + (0 if config.base is None else BASE_OBSERVATIONS)
     resumed = _checkpoint_network(out) if resume else None
     if resumed is not None:
         # The checkpoint holds the network: its shape and squash, not the options', and no
@@ -678,7 +687,7 @@ def train(
     writer, steps_done, update = _open_run(out, resume, model, optimiser, rms)
     rollout = max(1, config.buffer_size // n)
     obs, _ = env.reset(seed=config.seed + update)
-    learner_ids = np.flatnonzero(np.ones(env.num_envs, dtype=bool) if traffic is None else ~traffic)
+    learner_ids = np.flatnonzero(_learning(env, traffic))
     cruise = (scene_config.get("action") or {}).get("cruise_speed")
     base = _base_step(env, learner_ids, config, cruise)
     episodes = _Episodes(n, env.scene.max_steps, env.scene.decision_period)
