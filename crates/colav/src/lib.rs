@@ -12,7 +12,8 @@
 //! - [`sbmpc`]: scenario-based model predictive control after Johansen et al. (2016, IEEE
 //!   T. Control Syst. Technol. 24(6)): a fixed set of course offsets and speed factors is
 //!   each simulated over the horizon against every target's straight-line prediction, and
-//!   the offset of least cost (collision risk, COLREG violation, deviation, change) wins.
+//!   the offset of least cost (collision risk, grounding risk on a [`Chart`], COLREG
+//!   violation, deviation, change) wins.
 //!
 //! Angles follow the project's convention (radians counterclockwise from east; a turn to
 //! starboard is clockwise, negative).
@@ -23,6 +24,14 @@ pub mod sbmpc;
 pub mod vo;
 
 use glam::DVec2;
+
+/// What a planner knows of the land: a nautical chart, asked how far a point is from water
+/// too shallow to sail (the chart's safety contour) or from a fixed structure.
+pub trait Chart: Sync {
+    /// Distance from `p` (east, north, m) to the nearest hazard, m: 0 on or inside one,
+    /// `f64::INFINITY` where the chart has none.
+    fn clearance(&self, p: DVec2) -> f64;
+}
 
 /// A vessel as collision avoidance sees it, world frame, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]

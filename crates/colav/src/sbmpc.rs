@@ -7,9 +7,21 @@
 //! target's straight-line prediction at its current velocity. The cost of a behaviour is
 //! the worst over targets and time of the collision risk (growing as the predicted
 //! distance falls under the safe distance, sooner weighing more, scaled by the relative
-//! speed squared) plus a COLREG-violation cost, plus the behaviour's own costs: leaving the
-//! nominal speed and course, and changing from the last behaviour (to port dearer than to
-//! starboard). The least costly behaviour is applied until the next decision.
+//! speed squared) plus a COLREG-violation cost, plus the grounding risk where a chart is
+//! given, plus the behaviour's own costs: leaving the nominal speed and course, and changing
+//! from the last behaviour (to port dearer than to starboard). The least costly behaviour is
+//! applied until the next decision.
+//!
+//! **The grounding risk.** Johansen et al. weigh grounding hazards beside the other vessels
+//! and leave their form open; NTNU's PSB-MPC adds a grounding cost to the worst target's.
+//! Here the land is weighed as a target that does not move: along the behaviour's straight
+//! run, the own ship's predicted distance c(t) to the chart's nearest hazard
+//! ([`crate::Chart::clearance`]) gives the risk K_g |u|² (d_land / c)^Q / t^P once c falls
+//! under d_land ([`SbmpcParams::land_distance`]), the form and the weights of the collision
+//! risk with the speed over ground for the relative speed. A behaviour that stops has no
+//! grounding risk (its run stays where it is), so a vessel hemmed in between a target and the
+//! shore slows rather than turning onto the land. With land within reach of the nominal run
+//! SB-MPC acts even when no vessel is close.
 //!
 //! **The COLREG cost, as implemented.** Johansen's predicate flags a close target that is
 //! on the own ship's starboard side while they meet head-on, or cross without the own ship
@@ -40,7 +52,7 @@ use aeolus_colreg::Situation;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::Vessel;
+use crate::{Chart, Vessel};
 
 /// Parameters of SB-MPC (SI; `_deg` in degrees).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -92,6 +104,23 @@ pub struct SbmpcParams {
     /// comes inside the early range of 200 m between centres, from which Rule 17(a)(ii)
     /// lets a stand-on vessel act when the give-way vessel has not.
     pub stand_on_range: Option<f64>,
+    /// Clearance from the chart's hazards under which the grounding risk begins, m
+    /// (d_land, between the own ship's centre and the safety contour). Default 40: the
+    /// benchmark's 30 m safe distance plus the 8 m boat's half-length, with 5 m to spare.
+    /// 0: the land is not weighed (SB-MPC as it was before it had a chart).
+    pub land_distance: f64,
+    /// Grounding cost scale, K_g, s²/m². Default 0.5 (K_coll's: the land weighs as a
+    /// stationary target).
+    pub grounding_cost: f64,
+    /// How far ahead the grounding risk looks, s (T_land, at most the horizon). Default
+    /// 30. A behaviour is a straight run held for the whole horizon, but the vessel
+    /// re-plans every decision: at 60 s every starboard turn of more than 10-35° from a
+    /// route with an island 50-170 m beside it (the `random` suite's) runs aground, and the
+    /// baselines turned to port in a crossing instead. On `random --islands` (200 cases),
+    /// `sbmpc_stand_on` succeeded in 92 / 93 / 93 / 92 / 90 % at 10 / 15 / 20 / 30 / 60 s,
+    /// `sbmpc` in 94 / 94 / 96 / 96 % at 15 / 20 / 30 / 60 s, with no terrain contact
+    /// from 15 s on (1 at 10 s).
+    pub land_horizon: f64,
 }
 
 impl Default for SbmpcParams {
@@ -113,6 +142,9 @@ impl Default for SbmpcParams {
             course_change_cost_starboard: 1.0,
             course_change_cost_port: 1.4,
             stand_on_range: None,
+            land_distance: 40.0,
+            grounding_cost: 0.5,
+            land_horizon: 30.0,
         }
     }
 }
@@ -128,6 +160,12 @@ impl SbmpcParams {
                 return Err(format!("{name} = {v}: allowed a finite number > 0"));
             }
         }
+        if !(self.land_horizon.is_finite() && self.land_horizon >= 0.0) {
+            return Err(format!(
+                "land_horizon = {}: allowed a finite time ≥ 0 s",
+                self.land_horizon
+            ));
+        }
         if self.course_offsets_deg.is_empty() || self.speed_factors.is_empty() {
             return Err(
                 "course_offsets_deg, speed_factors: allowed at least one value each".into(),
@@ -137,6 +175,8 @@ impl SbmpcParams {
             ("safe_distance", self.safe_distance),
             ("close_distance", self.close_distance),
             ("stand_on_range", self.stand_on_range.unwrap_or(0.0)),
+            ("land_distance", self.land_distance),
+            ("grounding_cost", self.grounding_cost),
         ];
         for (name, v) in distances {
             if !(v.is_finite() && v >= 0.0) {
@@ -202,31 +242,41 @@ pub fn counted<'a>(
 }
 
 /// The behaviour of least cost for the own ship, whose guidance asks for course `course`
-/// (rad counterclockwise from east) at `speed` (m/s), among `targets`, after `last`.
-/// With no target [`counted`], the nominal behaviour.
+/// (rad counterclockwise from east) at `speed` (m/s), among `targets` and the hazards of
+/// `chart` (none: the sea is open), after `last`. With no target [`counted`] and no land
+/// within reach of the nominal run, the nominal behaviour.
 pub fn choose(
     own: &Vessel,
     targets: &[Vessel],
+    chart: Option<&dyn Chart>,
     course: f64,
     speed: f64,
     last: Behaviour,
     p: &SbmpcParams,
 ) -> Behaviour {
-    choose_among(own, &counted(own, targets, p), course, speed, last, p)
+    let near = counted(own, targets, p);
+    choose_among(own, &near, chart, course, speed, last, p).0
 }
 
-/// [`choose`] among targets already [`counted`] (for a caller that also needs to know
-/// whether any was).
+/// [`choose`] among targets already [`counted`], with whether it weighed anything: a
+/// target, or land within reach of the nominal run (false: the nominal behaviour).
 pub fn choose_among(
     own: &Vessel,
     near: &[(&Vessel, bool)],
+    chart: Option<&dyn Chart>,
     course: f64,
     speed: f64,
     last: Behaviour,
     p: &SbmpcParams,
-) -> Behaviour {
-    if near.is_empty() {
-        return Behaviour::default();
+) -> (Behaviour, bool) {
+    // Land farther than any run can reach is not weighed: one query instead of one per
+    // behaviour and step.
+    let chart =
+        chart.filter(|c| p.land_distance > 0.0 && c.clearance(own.position) < land_reach(speed, p));
+    let nominal = Behaviour::default().velocity(course, speed);
+    let land_near = chart.is_some_and(|c| grounding(own, nominal, c, p) > 0.0);
+    if near.is_empty() && !land_near {
+        return (Behaviour::default(), false);
     }
     let mut best = (f64::INFINITY, Behaviour::default());
     for &speed_factor in &p.speed_factors {
@@ -240,13 +290,44 @@ pub fn choose_among(
                 .iter()
                 .map(|&(t, gives_way)| hazard(own, u, t, gives_way, p))
                 .fold(0.0, f64::max);
-            let cost = hazard + behaviour_cost(b, last, p);
+            let land = chart.map_or(0.0, |c| grounding(own, u, c, p));
+            let cost = hazard + land + behaviour_cost(b, last, p);
             if cost < best.0 {
                 best = (cost, b);
             }
         }
     }
-    best.1
+    (best.1, true)
+}
+
+/// How far from the own ship, m, land can weigh in a decision at nominal speed `speed`
+/// (m/s): the longest run over the grounding horizon, plus d_land. A chart may leave out
+/// whatever lies farther.
+pub fn land_reach(speed: f64, p: &SbmpcParams) -> f64 {
+    let fastest = p.speed_factors.iter().fold(0.0, |m: f64, f| m.max(f.abs()));
+    p.land_horizon.min(p.horizon) * speed * fastest + p.land_distance
+}
+
+/// The worst, over the horizon, of the grounding risk of the own ship holding velocity `u`
+/// among the hazards of `chart` (see the module doc): 0 while its predicted clearance stays
+/// at or beyond d_land.
+pub fn grounding(own: &Vessel, u: DVec2, chart: &dyn Chart, p: &SbmpcParams) -> f64 {
+    let speed2 = u.length_squared();
+    if speed2 == 0.0 || p.land_distance <= 0.0 {
+        return 0.0;
+    }
+    let steps = (p.land_horizon.min(p.horizon) / p.step).round() as usize;
+    let mut worst: f64 = 0.0;
+    for k in 1..=steps {
+        let time = k as f64 * p.step;
+        let clearance = chart.clearance(own.position + u * time);
+        if clearance < p.land_distance {
+            let risk = (p.land_distance / clearance.max(1e-3)).powf(p.distance_exponent)
+                / time.powf(p.time_exponent);
+            worst = worst.max(p.grounding_cost * speed2 * risk);
+        }
+    }
+    worst
 }
 
 /// The worst, over the horizon, of the collision risk and COLREG cost of target `t` with

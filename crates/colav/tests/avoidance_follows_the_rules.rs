@@ -60,6 +60,7 @@ fn with_nobody_near_both_follow_the_guidance() {
     let b = sbmpc::choose(
         &own(),
         &far,
+        None,
         NORTH,
         5.0,
         Behaviour::default(),
@@ -77,6 +78,7 @@ fn meeting_head_on_both_turn_to_starboard() {
     let b = sbmpc::choose(
         &own(),
         &target,
+        None,
         NORTH,
         5.0,
         Behaviour::default(),
@@ -103,6 +105,7 @@ fn a_vessel_crossing_from_starboard_is_passed_astern() {
     let b = sbmpc::choose(
         &own(),
         &target,
+        None,
         NORTH,
         5.0,
         Behaviour::default(),
@@ -137,7 +140,7 @@ fn sbmpc_with(targets: &[Vessel], stand_on_range: Option<f64>) -> Behaviour {
         stand_on_range,
         ..SbmpcParams::default()
     };
-    sbmpc::choose(&own(), targets, NORTH, 5.0, Behaviour::default(), &p)
+    sbmpc::choose(&own(), targets, None, NORTH, 5.0, Behaviour::default(), &p)
 }
 
 #[test]

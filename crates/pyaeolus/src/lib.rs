@@ -262,21 +262,23 @@ impl Scene {
     /// speed over ground) and keeping clear,
     /// by the rules, of what its radar tracks (`TrainingScene::sbmpc_actions`; with
     /// `stand_on_range` m, holding course for a vessel it stands on for until it is that
-    /// close): traffic that gives way, for the trainer's `traffic_helm = "sbmpc"`, and
-    /// the expert of its `expert_coef`. A bad index, speed or range is a `ConfigError`
-    /// naming it.
-    #[pyo3(signature = (agents, speed, stand_on_range = None))]
+    /// close; with `land_distance` m, keeping that far off the land of the scene's chart,
+    /// 0 not weighing it): traffic that gives way, for the trainer's `traffic_helm =
+    /// "sbmpc"`, the base of its `base`, and the expert of its `expert_coef`. A bad index,
+    /// speed or distance is a `ConfigError` naming it.
+    #[pyo3(signature = (agents, speed, stand_on_range = None, land_distance = 0.0))]
     fn sbmpc_actions<'py>(
         &mut self,
         py: Python<'py>,
         agents: PyReadonlyArray1<'py, i64>,
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+        land_distance: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let indices = self.indices(&agents)?;
         let actions = self
             .scene
-            .sbmpc_actions(&indices, speed, stand_on_range)
+            .sbmpc_actions(&indices, speed, stand_on_range, land_distance)
             .map_err(|e| sim_error(py, e))?;
         let flat: Vec<f64> = actions.iter().flatten().copied().collect();
         PyArray1::from_vec(py, flat).reshape([actions.len(), 2])
@@ -288,18 +290,19 @@ impl Scene {
     /// whether SB-MPC weighed any target: (actions float64 (len(agents), 2), acting bool
     /// (len(agents),)); where it weighed none, its action is the waypoint helm's
     /// (`TrainingScene::sbmpc_advice`).
-    #[pyo3(signature = (agents, speed, stand_on_range = None))]
+    #[pyo3(signature = (agents, speed, stand_on_range = None, land_distance = 0.0))]
     fn sbmpc_advice<'py>(
         &mut self,
         py: Python<'py>,
         agents: PyReadonlyArray1<'py, i64>,
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+        land_distance: f64,
     ) -> PyResult<Advice<'py>> {
         let indices = self.indices(&agents)?;
         let advice = self
             .scene
-            .sbmpc_advice(&indices, speed, stand_on_range)
+            .sbmpc_advice(&indices, speed, stand_on_range, land_distance)
             .map_err(|e| sim_error(py, e))?;
         let flat: Vec<f64> = advice.iter().flat_map(|a| a.action).collect();
         let acting: Vec<bool> = advice.iter().map(|a| a.acting).collect();

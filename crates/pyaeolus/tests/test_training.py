@@ -544,6 +544,9 @@ def test_the_scene_gives_sbmpc_advice_that_stands_on_and_the_nearest_land():
         with pytest.raises(aeolus.ConfigError) as e:
             env.sbmpc_actions([0], 5.0, bad)
         assert e.value.key == "stand_on_range"
+        with pytest.raises(aeolus.ConfigError) as e:
+            env.sbmpc_advice([0], 5.0, None, bad)
+        assert e.value.key == "land_distance"
     with pytest.raises(aeolus.ConfigError) as e:
         env.nearest_land([2])
     assert e.value.key == "agents"
@@ -866,7 +869,7 @@ def test_a_residual_policy_with_no_correction_steers_exactly_as_sbmpc_executing(
         buf, obs, base = _collect(env, model, RunningMeanStd(size), config, obs, _Episodes(3, 10**6, 5), 5,
                                   base=base, cruise=5.0)
         for _ in range(5):
-            expected, *_ = twin.step(twin.sbmpc_actions(agents, 5.0, 190.0))
+            expected, *_ = twin.step(twin.sbmpc_actions(agents, 5.0, 190.0, config.base_land_distance))
         np.testing.assert_allclose(obs, expected, atol=1e-5)
     # The network saw the base's action behind the scene's observation.
     assert buf.obs.shape[2] == size
@@ -881,6 +884,7 @@ def test_a_residual_run_exports_its_base_and_bad_settings_are_named(tmp_path):
     for field, value, scene in [
         ("base", "telepathy", {}),
         ("base_stand_on_range", -1.0, {}),
+        ("base_land_distance", float("nan"), {}),
         ("base", "sbmpc", {"action": {"steering": "course"}}),
     ]:
         with pytest.raises(aeolus.ConfigError) as e:
@@ -889,11 +893,11 @@ def test_a_residual_run_exports_its_base_and_bad_settings_are_named(tmp_path):
     check_base(PPOConfig(), {"action": {"steering": "course"}})  # no base: nothing to check
     out, config = _tiny_run(tmp_path, '[action]\ncruise_speed = 5.0\n[ppo]\nbase = "sbmpc"\nbase_stand_on_range = 150.0\n')
     policy = aeolus.load_policy(str(out / "policy.safetensors"))
-    assert policy.base == {"kind": "sbmpc", "stand_on_range": 150.0}
+    assert policy.base == {"kind": "sbmpc", "stand_on_range": 150.0, "land_distance": 40.0}
     scene_length = aeolus.VecEnv(str(config)).single_observation_space.shape[0]
     assert policy.observation_length == scene_length + 2
     assert aeolus.load_policy("builtin:colav").base is None
-    assert aeolus.load_policy("builtin:colav_residual").base == {"kind": "sbmpc", "stand_on_range": 190.0}
+    assert aeolus.load_policy("builtin:colav_residual").base == {"kind": "sbmpc", "stand_on_range": 190.0, "land_distance": 0.0}
     # Fine-tuning it in a run without the base is refused, naming `init` and the base.
     from aeolus.train.trainer import initial_network
 

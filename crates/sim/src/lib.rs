@@ -26,6 +26,7 @@
 
 #![warn(missing_docs)]
 
+pub mod chart;
 #[cfg(feature = "render")]
 pub mod dataset;
 pub mod error;

@@ -76,13 +76,15 @@ impl PolicySensors {
 }
 
 /// The controller a residual policy's actions are added to: its file's `base` metadata
-/// (JSON, `{"kind": "sbmpc", "stand_on_range": 190.0}`), absent for a policy that steers
+/// (JSON, `{"kind": "sbmpc", "stand_on_range": 190.0, "land_distance": 40.0}`), absent for
+/// a policy that steers
 /// alone. With a base, the network observes the base's action (thrust, yaw) appended to
 /// the observation ([`BASE_OBSERVATIONS`] more inputs) and the vessel is steered by their
 /// sum, clipped to [−1, 1]: residual policy learning (Silver et al. 2018, Johannink et al.
 /// 2019), where a network learns the correction to a controller rather than the whole
-/// behaviour. Why here: the SB-MPC baseline keeps the rules between vessels but sees no
-/// land, and a network learned from a fresh start kept clear by turning the wrong way
+/// behaviour. Why here: the SB-MPC baseline keeps the rules between vessels (and, since it
+/// has the chart, off the land), and a network learned from a fresh start kept clear by
+/// turning the wrong way
 /// (issue 17); a correction on top starts from the baseline's behaviour and is trained on
 /// what the baseline lacks.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
@@ -98,6 +100,12 @@ pub enum PolicyBase {
         /// every target.
         #[serde(default)]
         stand_on_range: Option<f64>,
+        /// Keeps this far off the land of the world's chart, m
+        /// ([`aeolus_colav::sbmpc::SbmpcParams::land_distance`]). Default 0, the land not
+        /// weighed: the base of the files written before SB-MPC had a chart
+        /// (`builtin:colav_residual`).
+        #[serde(default)]
+        land_distance: f64,
     },
 }
 
@@ -113,8 +121,12 @@ impl PolicyBase {
     /// The SB-MPC parameters of an `sbmpc` base.
     pub fn sbmpc_params(&self) -> aeolus_colav::sbmpc::SbmpcParams {
         match *self {
-            PolicyBase::Sbmpc { stand_on_range } => aeolus_colav::sbmpc::SbmpcParams {
+            PolicyBase::Sbmpc {
                 stand_on_range,
+                land_distance,
+            } => aeolus_colav::sbmpc::SbmpcParams {
+                stand_on_range,
+                land_distance,
                 ..Default::default()
             },
         }

@@ -2,7 +2,8 @@
 //! SB-MPC meet Imazu's head-on and crossing-from-starboard problems without collision,
 //! passing port to port and astern, where the autopilot collides; both read the same
 //! scenario keys as any controller, and an unknown one is refused by name; SB-MPC with a
-//! stand-on range holds course for a vessel on its port side until the late range.
+//! stand-on range holds course for a vessel on its port side until the late range; and on
+//! the world's chart SB-MPC keeps off the islands it ran onto without it.
 
 use std::path::Path;
 
@@ -122,5 +123,55 @@ fn sbmpc_stand_on_holds_course_until_the_early_range_where_sbmpc_manoeuvres_at_o
             assert!(case.success, "{own}: {case:?}");
             assert!(e.metrics.max_port_deg < 5.0, "{own}: {:?}", e.metrics);
         }
+    }
+}
+
+/// Two cases of `random --seed 1 --islands` in which `sbmpc_stand_on` without the chart
+/// (its `land_distance` 0, SB-MPC as it was) runs onto the island beside the route while
+/// it keeps clear of the targets: with the chart it keeps off the land, clear of every
+/// target as before, and reaches its waypoint.
+#[test]
+fn on_the_chart_sbmpc_keeps_off_the_island_it_ran_onto_without_it() {
+    let mut suite =
+        aeolus_sim::eval::random::random_suite(&aeolus_sim::eval::random::RandomSuite {
+            cases: 114,
+            seed: 1,
+            islands: true,
+            ..Default::default()
+        })
+        .unwrap();
+    suite
+        .cases
+        .retain(|c| ["random-0050", "random-0113"].contains(&c.name.as_str()));
+    assert_eq!(suite.cases.len(), 2);
+    let run = |land_distance: f64| {
+        let mut own = own_controller("sbmpc_stand_on", &suite).unwrap();
+        if let aeolus_sim::world::ControllerSpec::Sbmpc { params, .. } = &mut own {
+            params.land_distance = land_distance;
+        }
+        let options = EvalOptions {
+            own,
+            ..EvalOptions::default()
+        };
+        evaluate(
+            &suite,
+            "sbmpc_stand_on",
+            &options,
+            Path::new("."),
+            |_, _| {},
+        )
+        .unwrap()
+    };
+    for case in &run(0.0).cases {
+        assert!(case.terrain_contact, "{}: {case:?}", case.case);
+    }
+    for case in &run(aeolus_colav::sbmpc::SbmpcParams::default().land_distance).cases {
+        assert!(!case.terrain_contact, "{}: {case:?}", case.case);
+        assert!(
+            case.reached && case.collided_with.is_empty(),
+            "{}",
+            case.case
+        );
+        assert!(case.min_separation >= 30.0, "{}", case.case);
     }
 }

@@ -450,7 +450,8 @@ fn a_residual_policy_sees_its_base_and_steers_by_the_sum() {
         assert_eq!(
             p.base,
             Some(aeolus_sim::policy::PolicyBase::Sbmpc {
-                stand_on_range: Some(190.0)
+                stand_on_range: Some(190.0),
+                land_distance: 0.0,
             })
         );
         assert_eq!(p.observation_length(), p.expected_observation_length());
@@ -482,7 +483,8 @@ fn a_residual_policy_sees_its_base_and_steers_by_the_sum() {
         (still.distance_m - idle.distance_m).abs() < 0.05 && idle.distance_m < 10.0,
         "{still:?} against {idle:?}"
     );
-    // A file without `base` steers alone; an unknown base, a bad stand-on range, or a
+    // A file without `base` steers alone; an unknown base, a bad stand-on range or land
+    // distance, or a
     // base on a policy steering by course, is refused naming `base`.
     let plain = steering_policy(LAYOUT_VERSION);
     assert!(Policy::from_bytes(&plain, "plain").unwrap().base.is_none());
@@ -497,6 +499,16 @@ fn a_residual_policy_sees_its_base_and_steers_by_the_sum() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("metadata `base`"), "{err}");
+    let err = with(r#"{"kind": "sbmpc", "land_distance": -1.0}"#, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("metadata `base`") && err.contains("land_distance"),
+        "{err}"
+    );
+    let charted = r#"{"kind": "sbmpc", "stand_on_range": null, "land_distance": 40.0}"#;
+    let p = Policy::from_bytes(&residual_policy_in(0.0, charted, None), "charted").unwrap();
+    assert_eq!(p.base.unwrap().sbmpc_params().land_distance, 40.0);
     let scene = serde_json::to_string(&TrainingSpec::default()).unwrap();
     assert!(with(base, Some(&scene)).is_ok());
     let mut course = TrainingSpec::default();

@@ -53,7 +53,8 @@ fn the_shipped_residual_policy_loads_with_its_base_and_how_it_was_trained() {
     assert_eq!(
         p.base,
         Some(PolicyBase::Sbmpc {
-            stand_on_range: Some(aeolus_sim::eval::SBMPC_STAND_ON_RANGE)
+            stand_on_range: Some(aeolus_sim::eval::SBMPC_STAND_ON_RANGE),
+            land_distance: 0.0,
         })
     );
     assert_eq!(p.observation_length(), p.sensors.layout().len + 2);

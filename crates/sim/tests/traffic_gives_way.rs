@@ -57,7 +57,7 @@ fn closest_approaches(sbmpc: bool, steering: Steering) -> Vec<f64> {
     let mut approaches = Vec::new();
     for _ in 0..6000 {
         let traffic = if sbmpc {
-            scene.sbmpc_actions(&second, Some(5.0), None).unwrap()
+            scene.sbmpc_actions(&second, Some(5.0), None, 0.0).unwrap()
         } else {
             second.iter().map(|&i| straight(&scene, i)).collect()
         };
@@ -123,28 +123,33 @@ fn bad_traffic_requests_name_what_is_wrong() {
     };
     let mut scene = TrainingScene::new(&spec, Path::new(".")).unwrap();
     let e = scene
-        .sbmpc_actions(&[2], Some(5.0), None)
+        .sbmpc_actions(&[2], Some(5.0), None, 0.0)
         .unwrap_err()
         .to_string();
     assert!(e.contains("agents") && e.contains("index 2"), "{e}");
     for speed in [0.0, -1.0, f64::NAN, 60.0] {
         let e = scene
-            .sbmpc_actions(&[0], Some(speed), None)
+            .sbmpc_actions(&[0], Some(speed), None, 0.0)
             .unwrap_err()
             .to_string();
         assert!(e.contains("speed"), "{e}");
     }
     for range in [-1.0, f64::NAN, f64::INFINITY] {
         let e = scene
-            .sbmpc_actions(&[0], Some(5.0), Some(range))
+            .sbmpc_actions(&[0], Some(5.0), Some(range), 0.0)
             .unwrap_err()
             .to_string();
         assert!(e.contains("stand_on_range"), "{e}");
+        let e = scene
+            .sbmpc_actions(&[0], Some(5.0), None, range)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("land_distance"), "{e}");
     }
     let e = scene.nearest_land(&[0, 5]).unwrap_err().to_string();
     assert!(e.contains("agents") && e.contains("index 5"), "{e}");
     // Both agents at once, one action each, inside the bounds.
-    let a = scene.sbmpc_actions(&[0, 1], None, Some(80.0)).unwrap();
+    let a = scene.sbmpc_actions(&[0, 1], None, Some(80.0), 0.0).unwrap();
     assert_eq!(a.len(), 2);
     assert!(a.iter().flatten().all(|x| x.abs() <= 1.0));
 }

@@ -73,13 +73,22 @@ class Scene:
         collision, nearest_target_m, terms."""
     def stats_json(self) -> str: ...
     def sbmpc_actions(
-        self, agents: npt.NDArray[np.int64], speed: float | None, stand_on_range: float | None = None
+        self,
+        agents: npt.NDArray[np.int64],
+        speed: float | None,
+        stand_on_range: float | None = None,
+        land_distance: float = 0.0,
     ) -> npt.NDArray[np.float64]:
         """The SB-MPC baseline's actions (len(agents), 2) for those agents, steering for
         their waypoints at `speed` m/s (None: their own speeds) and keeping clear of what their radars track (with
-        `stand_on_range`, m: holding course for a vessel it stands on for until that close)."""
+        `stand_on_range`, m: holding course for a vessel it stands on for until that close; with
+        `land_distance`, m: keeping that far off the land of the scene's chart)."""
     def sbmpc_advice(
-        self, agents: npt.NDArray[np.int64], speed: float | None, stand_on_range: float | None = None
+        self,
+        agents: npt.NDArray[np.int64],
+        speed: float | None,
+        stand_on_range: float | None = None,
+        land_distance: float = 0.0,
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
         """What `sbmpc_actions` would do now, from the present state alone (no last behaviour, no helm
         integrals: the trainer's imitation target), and, per agent, whether SB-MPC weighed any target

@@ -174,28 +174,39 @@ class VecEnv(VectorEnv):
         self._guard.close()
 
     def sbmpc_actions(
-        self, agents: npt.ArrayLike, speed: float | None, stand_on_range: float | None = None
+        self,
+        agents: npt.ArrayLike,
+        speed: float | None,
+        stand_on_range: float | None = None,
+        land_distance: float = 0.0,
     ) -> np.ndarray:
         """The SB-MPC baseline's actions (len(agents), 2) for the agents of index
         `agents`, steering for their waypoints at `speed` m/s (None: each at its own speed
         over ground) and keeping clear, by the
         rules, of what their radars track: traffic that gives way (`Scene.sbmpc_actions`).
         With `stand_on_range` (m) it holds course and speed for a vessel it stands on for
-        until that vessel is this close (rule 17)."""
+        until that vessel is this close (rule 17); with `land_distance` (m) it keeps that far
+        off the land of the scene's chart (0: the land is not weighed)."""
         with self._guard.call("sbmpc_actions"):
             agents = np.ascontiguousarray(agents, dtype=np.int64)
             speed = None if speed is None else float(speed)
-            return self.scene.sbmpc_actions(agents, speed, None if stand_on_range is None else float(stand_on_range))
+            r = None if stand_on_range is None else float(stand_on_range)
+            return self.scene.sbmpc_actions(agents, speed, r, float(land_distance))
 
     def sbmpc_advice(
-        self, agents: npt.ArrayLike, speed: float | None, stand_on_range: float | None = None
+        self,
+        agents: npt.ArrayLike,
+        speed: float | None,
+        stand_on_range: float | None = None,
+        land_distance: float = 0.0,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """`sbmpc_actions` and, per agent, whether SB-MPC weighed any target: where it
-        weighed none (False), its action is the waypoint helm's, keeping course."""
+        """`sbmpc_actions` and, per agent, whether SB-MPC weighed any target or land: where
+        it weighed none (False), its action is the waypoint helm's, keeping course."""
         with self._guard.call("sbmpc_advice"):
             agents = np.ascontiguousarray(agents, dtype=np.int64)
             speed = None if speed is None else float(speed)
-            return self.scene.sbmpc_advice(agents, speed, None if stand_on_range is None else float(stand_on_range))
+            r = None if stand_on_range is None else float(stand_on_range)
+            return self.scene.sbmpc_advice(agents, speed, r, float(land_distance))
 
     def nearest_land(self, agents: npt.ArrayLike) -> np.ndarray:
         """The distance (len(agents),) to the nearest return of each agent's last sonar

@@ -20,7 +20,7 @@
 use super::scene::TrainingScene;
 use crate::error::SimError;
 use crate::task::Steering;
-use crate::world::sbmpc_helm::SbmpcHelm;
+use crate::world::sbmpc_helm::{SbmpcHelm, Surroundings};
 use aeolus_colav::sbmpc::SbmpcParams;
 use aeolus_sensors::nearest_hit;
 
@@ -30,8 +30,8 @@ pub struct SbmpcAdvice {
     /// Its action in the scene's action space: (thrust, yaw), or with course steering
     /// (thrust, course offset from the waypoint's bearing over the course range).
     pub action: [f64; 2],
-    /// Whether it weighed any target ([`sbmpc::counted`]); false: the action is the
-    /// waypoint helm's.
+    /// Whether it weighed any target ([`sbmpc::counted`]) or land; false: the action is
+    /// the waypoint helm's.
     pub acting: bool,
 }
 
@@ -41,18 +41,20 @@ impl TrainingScene {
     /// [`MIN_PLANNING_SPEED`](crate::world::sbmpc_helm::MIN_PLANNING_SPEED), so that its
     /// predictions are of the motion the vessel has)
     /// and keeping clear, by the rules, of the vessels its radar
-    /// tracks, with the baseline's default parameters and `stand_on_range`
-    /// ([`SbmpcParams::stand_on_range`]: `None` acts for every target, as the baseline);
-    /// one decision, held for the scene's decision period as any agent's action is. An
-    /// index out of range, a speed outside (0, 50] m/s or a negative or non-finite
-    /// stand-on range is an error naming it.
+    /// tracks, with the baseline's default parameters, `stand_on_range`
+    /// ([`SbmpcParams::stand_on_range`]: `None` acts for every target, as the baseline)
+    /// and `land_distance` (m, [`SbmpcParams::land_distance`] on the scene's chart; 0 the
+    /// land not weighed); one decision, held for the scene's decision period as any
+    /// agent's action is. An index out of range, a speed outside (0, 50] m/s or a negative
+    /// or non-finite distance is an error naming it.
     pub fn sbmpc_actions(
         &mut self,
         agents: &[usize],
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+        land_distance: f64,
     ) -> Result<Vec<[f64; 2]>, SimError> {
-        let advice = self.sbmpc_decide(agents, speed, stand_on_range, true)?;
+        let advice = self.sbmpc_decide(agents, speed, stand_on_range, land_distance, true)?;
         Ok(advice.into_iter().map(|a| a.action).collect())
     }
 
@@ -72,8 +74,9 @@ impl TrainingScene {
         agents: &[usize],
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+        land_distance: f64,
     ) -> Result<Vec<SbmpcAdvice>, SimError> {
-        self.sbmpc_decide(agents, speed, stand_on_range, false)
+        self.sbmpc_decide(agents, speed, stand_on_range, land_distance, false)
     }
 
     /// SB-MPC's decisions for `agents`; `executed`: the traffic's, whose last behaviour
@@ -83,6 +86,7 @@ impl TrainingScene {
         agents: &[usize],
         speed: Option<f64>,
         stand_on_range: Option<f64>,
+        land_distance: f64,
         executed: bool,
     ) -> Result<Vec<SbmpcAdvice>, SimError> {
         if let Some(speed) = speed.filter(|s| !(s.is_finite() && *s > 0.0 && *s <= 50.0)) {
@@ -94,11 +98,18 @@ impl TrainingScene {
         self.check_agents(agents)?;
         let params = SbmpcParams {
             stand_on_range,
+            land_distance,
             ..SbmpcParams::default()
         };
-        params
-            .validate()
-            .map_err(|e| SimError::invalid("stand_on_range", e))?;
+        params.validate().map_err(|e| {
+            let key = if e.starts_with("land_distance") {
+                "land_distance"
+            } else {
+                "stand_on_range"
+            };
+            SimError::invalid(key, e)
+        })?;
+        let chart = &self.model.world.chart;
         let steering = self.model.spec.action;
         let mut actions = Vec::with_capacity(agents.len());
         for &i in agents {
@@ -113,7 +124,10 @@ impl TrainingScene {
             let d = pilot.decide(
                 &input,
                 velocity,
-                &agent.radar.tracks,
+                Surroundings {
+                    tracks: &agent.radar.tracks,
+                    chart,
+                },
                 agent.waypoint.to_array(),
                 speed,
                 &params,

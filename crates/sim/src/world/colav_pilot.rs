@@ -3,7 +3,8 @@
 //! avoidance of `aeolus-colav` steering a vessel along its waypoints. The guidance asks
 //! for the course to the next waypoint at the cruise speed; every decision period the
 //! planner, shown the other vessels as the vessel's radar tracks them (or as they are),
-//! picks the velocity to steer for; the helm tracks it at every step.
+//! picks the velocity to steer for; the helm tracks it at every step. SB-MPC also keeps
+//! off the land on the world's chart (its `land_distance`; velocity obstacles do not).
 
 use aeolus_colav::Vessel;
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
@@ -172,9 +173,13 @@ impl Controller for ColavPilot {
                 vo::choose(&own, &others, preferred, last, params)
             }
             Planner::Sbmpc(params) => {
+                let chart = p
+                    .chart
+                    .near(own.position, sbmpc::land_reach(self.speed, params));
                 let b = sbmpc::choose(
                     &own,
                     &others,
+                    Some(&chart),
                     course,
                     self.speed,
                     self.last_behaviour,

@@ -123,6 +123,8 @@ pub struct Perception<'a> {
     pub scene: &'a SensorScene<'a>,
     /// This vessel's index in `scene.vessels`.
     pub ego: usize,
+    /// The world's chart of its islands and walls.
+    pub chart: &'a crate::chart::Chart,
     /// Unit axial-forward vector (horizontal).
     pub forward: DVec2,
     /// Position of the centre of gravity (horizontal), m.

@@ -20,6 +20,7 @@ use super::collision_hull::collision_hull;
 use super::controller::ControllerSpec;
 use super::policy_pilot::PolicyPilot;
 use super::spec::{ScenarioSpec, SeaSpec, StartPose, VesselEntry, WallSpec};
+use crate::chart::Chart;
 use crate::error::SimError;
 use crate::policy::Policy;
 use crate::terrain::{Heightmap, IslandSpec, island_heights};
@@ -64,6 +65,8 @@ pub struct WorldModel {
     pub region_margin: f64,
     /// Depth of the flat seabed the islands and walls stand on, m.
     pub seabed: f64,
+    /// The chart of the islands and walls, for the planners that keep off the land.
+    pub chart: Chart,
     /// What the scenario holds that is accepted but suspicious, one sentence each naming
     /// its key (the command line prints them).
     pub warnings: Vec<String>,
@@ -181,6 +184,8 @@ impl WorldModel {
             .ccd
             .unwrap_or_else(|| auto_ccd(fastest, spec.dt, &spec.walls));
         let region_margin = vessels.iter().map(|v| v.radius).fold(0.0, f64::max);
+        let heights: Vec<&Heightmap> = islands.iter().map(|m| &m.heights).collect();
+        let chart = Chart::new(&heights, &spec.walls);
         Ok(Arc::new(Self {
             spec: spec.clone(),
             vessels,
@@ -190,6 +195,7 @@ impl WorldModel {
             ccd,
             region_margin,
             seabed,
+            chart,
             warnings,
         }))
     }

@@ -125,6 +125,7 @@ impl Pilots {
             pilot.perceive(&Perception {
                 scene: &scene,
                 ego: i,
+                chart: &world.model.chart,
                 forward: DVec2::from_angle(me.heading),
                 position: me.position.truncate(),
                 collision: world.vessels[i].collision.any(),

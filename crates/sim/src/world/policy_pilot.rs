@@ -9,7 +9,7 @@ use aeolus_sensors::{RadarState, SonarReturn, radar_step, sonar_scan};
 use glam::DVec2;
 
 use super::controller::{Controller, ControllerInput, Helm, Perception};
-use super::sbmpc_helm::SbmpcHelm;
+use super::sbmpc_helm::{SbmpcHelm, Surroundings};
 use crate::policy::{Policy, PolicyBase, PolicyError};
 use crate::task::{ObservationInput, Steering, observe, speed_cap};
 
@@ -175,7 +175,10 @@ impl Controller for PolicyPilot {
             let d = self.base.decide(
                 &input,
                 me.velocity.truncate(),
-                &self.radar.tracks,
+                Surroundings {
+                    tracks: &self.radar.tracks,
+                    chart: p.chart,
+                },
                 wp,
                 self.cruise,
                 &params,

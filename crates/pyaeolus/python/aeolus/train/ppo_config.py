@@ -63,7 +63,7 @@ class PPOConfig:
     network's near-zero output starts the policy at the baseline. Recorded in the
     exported file (`base`), which the native controller follows. Needs `[action]
     steering = "yaw"`. None: the policy steers alone (the paper's). Why: SB-MPC keeps the
-    rules between vessels but sees no land, and every network trained here alone kept
+    rules between vessels, and every network trained here alone kept
     clear of vessels by turning too early or to port (issue 17); a correction learns
     what the baseline lacks from where the baseline is."""
     base_stand_on_range: float | None = 190.0
@@ -71,6 +71,10 @@ class PPOConfig:
     vessel is this close, m (the benchmark's `sbmpc_stand_on`: rule 17(a)(ii) allows
     action from the early range, 200 m, where the give-way vessel has not acted). None:
     acts for every target."""
+    base_land_distance: float = 40.0
+    """With `base`: SB-MPC keeps this far off the land of the scene's chart, m (its grounding
+    risk, `SbmpcParams::land_distance`; the benchmark's baselines keep 40). 0: the land is
+    not weighed, the base `builtin:colav_residual` was trained on."""
     policy_coef: float = 1.0
     """Weight of PPO's clipped surrogate in the loss (1: PPO as published). 0 with
     `expert_coef`: the policy learns by imitation alone on the states it visits itself

@@ -233,8 +233,8 @@ BASE_OBSERVATIONS = 2
 
 
 def check_base(config: PPOConfig, scene_config: dict[str, Any]) -> None:
-    """A `base` not in `BASES`, a bad `base_stand_on_range`, or a base over a scene that
-    steers by course, is a `ConfigError` naming it."""
+    """A `base` not in `BASES`, a bad `base_stand_on_range` or `base_land_distance`, or a
+    base over a scene that steers by course, is a `ConfigError` naming it."""
     if config.base is None:
         return
     if config.base not in BASES:
@@ -242,6 +242,9 @@ def check_base(config: PPOConfig, scene_config: dict[str, Any]) -> None:
     r = config.base_stand_on_range
     if r is not None and not (isinstance(r, (int, float)) and math.isfinite(r) and r >= 0.0):
         _config_error("base_stand_on_range", f"base_stand_on_range {r!r}: allowed a distance ≥ 0 m, or None")
+    d = config.base_land_distance
+    if not (isinstance(d, (int, float)) and math.isfinite(d) and d >= 0.0):
+        _config_error("base_land_distance", f"base_land_distance {d!r}: allowed a distance ≥ 0 m")
     if steers_by_course(scene_config):
         _config_error("base", 'base needs a scene steering by yaw: `[action] steering = "yaw"`')
 
@@ -250,7 +253,13 @@ def base_metadata(config: PPOConfig) -> str | None:
     """The exported file's `base` metadata (JSON) for `config.base`, or None."""
     if config.base is None:
         return None
-    return json.dumps({"kind": config.base, "stand_on_range": config.base_stand_on_range})
+    return json.dumps(
+        {
+            "kind": config.base,
+            "stand_on_range": config.base_stand_on_range,
+            "land_distance": float(config.base_land_distance),
+        }
+    )
 
 
 def _base_step(env, learners: np.ndarray, config: PPOConfig, cruise: float | None) -> np.ndarray | None:
@@ -258,7 +267,7 @@ def _base_step(env, learners: np.ndarray, config: PPOConfig, cruise: float | Non
     (`config.base`; None without), executed: it keeps its behaviour and helm for the next."""
     if config.base is None:
         return None
-    return env.sbmpc_actions(learners, cruise, config.base_stand_on_range)
+    return env.sbmpc_actions(learners, cruise, config.base_stand_on_range, config.base_land_distance)
 
 
 def _learning(env, traffic: np.ndarray | None) -> np.ndarray:
