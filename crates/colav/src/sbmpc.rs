@@ -117,9 +117,9 @@ pub struct SbmpcParams {
     /// re-plans every decision: at 60 s every starboard turn of more than 10-35° from a
     /// route with an island 50-170 m beside it (the `random` suite's) runs aground, and the
     /// baselines turned to port in a crossing instead. On `random --islands` (200 cases),
-    /// `sbmpc_stand_on` succeeded in 92 / 93 / 93 / 92 / 90 % at 10 / 15 / 20 / 30 / 60 s,
-    /// `sbmpc` in 94 / 94 / 96 / 96 % at 15 / 20 / 30 / 60 s, with no terrain contact
-    /// from 15 s on (1 at 10 s).
+    /// `sbmpc_stand_on` succeeded in 92 / 93 / 93 / 92 / 90.5 % at 10 / 15 / 20 / 30 /
+    /// 60 s, `sbmpc` in 94 / 94.5 / 95.5 / 95.5 % at 15 / 20 / 30 / 60 s, with no terrain
+    /// contact from 15 s on (1 at 10 s).
     pub land_horizon: f64,
 }
 
