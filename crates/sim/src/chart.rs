@@ -3,8 +3,8 @@
 //! [`aeolus_colav::sbmpc::grounding`]).
 //!
 //! A real vessel plans on an electronic chart, not on what its sonar happens to see: the
-//! chart here is the world's own terrain, compiled once with the [`WorldModel`]
-//! (super::WorldModel). Its hazards are the island grid points shallower than the safety
+//! chart here is the world's own terrain, compiled once with the
+//! [`WorldModel`](crate::world::WorldModel). Its hazards are the island grid points shallower than the safety
 //! contour ([`SAFETY_CONTOUR`]) and the walls. For each island the Euclidean distance to
 //! its nearest hazard point is tabulated on its grid, widened by [`CHART_REACH`] on every
 //! side, with the exact sampled distance transform of Felzenszwalb and Huttenlocher (2012,
@@ -77,6 +77,23 @@ impl Chart {
     pub fn clearance(&self, p: DVec2) -> f64 {
         nearest(&self.islands, &self.walls, p)
     }
+
+    /// The part within `radius` m of `centre` (see [`LocalChart`]).
+    pub fn near(&self, centre: DVec2, radius: f64) -> LocalChart<'_> {
+        LocalChart {
+            islands: self
+                .islands
+                .iter()
+                .filter(|g| g.patch_distance(centre) <= radius)
+                .collect(),
+            walls: self
+                .walls
+                .iter()
+                .copied()
+                .filter(|&(a, b, half)| segment_distance(centre, a, b) - half <= radius)
+                .collect(),
+        }
+    }
 }
 
 /// The least clearance from `p` among `islands` and `walls`, m.
@@ -104,31 +121,12 @@ impl aeolus_colav::Chart for Chart {
 /// The part of a [`Chart`] within some distance r of a point c: it asks only the islands
 /// and walls that could be that near, and its clearance at q is the chart's wherever the
 /// chart's is under r − |q − c| (a planner's runs from c, with the land distance beyond
-/// their end: [`aeolus_colav::sbmpc::land_reach`]). The training scene's chart holds 16 islands
-/// and the areas' walls, of which a vessel has one or two within its reach.
+/// their end: [`aeolus_colav::sbmpc::land_reach`]). The training scene's chart holds 16
+/// islands and the areas' walls, most of them beyond any one vessel's reach.
 #[derive(Clone, Debug)]
 pub struct LocalChart<'a> {
     islands: Vec<&'a ClearanceGrid>,
     walls: Vec<(DVec2, DVec2, f64)>,
-}
-
-impl Chart {
-    /// The part within `radius` m of `centre` (see [`LocalChart`]).
-    pub fn near(&self, centre: DVec2, radius: f64) -> LocalChart<'_> {
-        LocalChart {
-            islands: self
-                .islands
-                .iter()
-                .filter(|g| g.patch_distance(centre) <= radius)
-                .collect(),
-            walls: self
-                .walls
-                .iter()
-                .copied()
-                .filter(|&(a, b, half)| segment_distance(centre, a, b) - half <= radius)
-                .collect(),
-        }
-    }
 }
 
 impl aeolus_colav::Chart for LocalChart<'_> {

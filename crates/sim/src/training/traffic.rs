@@ -30,7 +30,7 @@ pub struct SbmpcAdvice {
     /// Its action in the scene's action space: (thrust, yaw), or with course steering
     /// (thrust, course offset from the waypoint's bearing over the course range).
     pub action: [f64; 2],
-    /// Whether it weighed any target ([`sbmpc::counted`]) or land; false: the action is
+    /// Whether it weighed any target ([`aeolus_colav::sbmpc::counted`]) or land; false: the action is
     /// the waypoint helm's.
     pub acting: bool,
 }
@@ -60,7 +60,7 @@ impl TrainingScene {
 
     /// What SB-MPC would do for each of `agents` now, as [`Self::sbmpc_actions`] (the
     /// same arguments and errors), with whether it weighed any target
-    /// ([`sbmpc::counted`]; where it weighed none its action is the waypoint helm's,
+    /// ([`aeolus_colav::sbmpc::counted`]; where it weighed none its action is the waypoint helm's,
     /// keeping course: the trainer's `expert_scope = "course_keeping"`): the trainer's
     /// imitation target for a learner, which does not execute it.
     ///

@@ -120,7 +120,7 @@ pub struct ScenarioSpec {
     pub regions: Vec<RegionSpec>,
     /// rapier's continuous collision detection (sweeps of fast hulls against everything).
     /// Default automatic: on where the fastest vessel at its top speed would cross half the
-    /// thinnest wall, or 0.5 m, in one step (see [`crate::world::world::auto_ccd`]), off
+    /// thinnest wall, or 0.5 m, in one step (see [`crate::world::auto_ccd`]), off
     /// otherwise (off for every built-in vessel at the default Δt = 0.02 s).
     #[serde(default)]
     pub ccd: Option<bool>,
