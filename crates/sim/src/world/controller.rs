@@ -70,7 +70,9 @@ pub enum ControllerSpec {
         #[serde(default)]
         params: aeolus_colav::vo::VoParams,
     },
-    /// Scenario-based MPC (Johansen et al. 2016) along the waypoints at a cruise speed.
+    /// Scenario-based MPC (Johansen et al. 2016) along the waypoints at a cruise speed,
+    /// keeping off the land on the world's chart (`params.land_distance`, 40 m; 0: it sees
+    /// no land).
     Sbmpc {
         /// Cruise speed, m/s.
         speed: f64,
