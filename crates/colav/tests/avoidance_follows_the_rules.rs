@@ -262,6 +262,27 @@ fn bad_sbmpc_parameters_name_the_field() {
             },
             "course_offsets_deg",
         ),
+        (
+            SbmpcParams {
+                land_distance: -1.0,
+                ..SbmpcParams::default()
+            },
+            "land_distance",
+        ),
+        (
+            SbmpcParams {
+                grounding_cost: f64::NAN,
+                ..SbmpcParams::default()
+            },
+            "grounding_cost",
+        ),
+        (
+            SbmpcParams {
+                land_horizon: -1.0,
+                ..SbmpcParams::default()
+            },
+            "land_horizon",
+        ),
     ] {
         let e = p.validate().unwrap_err();
         assert!(e.contains(field), "{e}");

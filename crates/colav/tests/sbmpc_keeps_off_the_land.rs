@@ -1,7 +1,8 @@
 //! SB-MPC's grounding risk on a chart: the closed form of the risk along a straight run
 //! toward a coast; a clear coast beside the route changes nothing; land across the route
 //! makes it act with nobody near; and meeting a vessel head-on with the shore to
-//! starboard, it keeps off the shore where without the chart it turns onto it.
+//! starboard, it keeps off the shore where without the chart it turns onto it. (Its
+//! parameters are checked with the others, in `avoidance_follows_the_rules.rs`.)
 
 use aeolus_colav::sbmpc::{self, Behaviour, SbmpcParams};
 use aeolus_colav::{Chart, Vessel};
@@ -151,34 +152,4 @@ fn meeting_head_on_with_the_shore_to_starboard_sbmpc_keeps_off_the_shore() {
         run_keeps_off(charted, &shore, 1e-9),
         "{charted:?} runs aground"
     );
-}
-
-#[test]
-fn bad_land_parameters_name_the_field() {
-    for (p, field) in [
-        (
-            SbmpcParams {
-                land_distance: -1.0,
-                ..SbmpcParams::default()
-            },
-            "land_distance",
-        ),
-        (
-            SbmpcParams {
-                grounding_cost: f64::NAN,
-                ..SbmpcParams::default()
-            },
-            "grounding_cost",
-        ),
-        (
-            SbmpcParams {
-                land_horizon: -1.0,
-                ..SbmpcParams::default()
-            },
-            "land_horizon",
-        ),
-    ] {
-        let e = p.validate().unwrap_err();
-        assert!(e.contains(field), "{e}");
-    }
 }
